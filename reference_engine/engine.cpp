@@ -41,8 +41,8 @@ Engine::Engine(const Scene& scene, EngineOptions options, int)
       top_contact_height_(scene.top_wall_height ? *scene.top_wall_height - 0.5 : 0.0),
       gravity_(scene.gravity) {
     if (scene.gravity_step) step_time_ = scene.gravity_step->time;
-    const double grid_height = scene.grid_height > 0.0 ? scene.grid_height
-                                                       : automatic_grid_height(scene);
+    const double grid_height =
+        scene.grid_height > 0.0 ? scene.grid_height : automatic_grid_height(scene);
     grid_.reset(scene.width, scene.cell_size, grid_height,
                 static_cast<std::uint32_t>(scene.particles));
 }
@@ -68,13 +68,15 @@ Engine::Engine(const Scene& scene, EngineState state, EngineOptions options)
     if (state.x.size() != n)
         throw ConfigError(scene.source + ": checkpoint holds " + std::to_string(state.x.size()) +
                           " disks but system.particles = " + std::to_string(n));
-    x_ = std::move(state.x);
-    z_ = std::move(state.z);
-    vx_ = std::move(state.vx);
-    vz_ = std::move(state.vz);
-    local_time_ = std::move(state.local_time);
+    for (const auto* a : {&state.z, &state.vx, &state.vz, &state.local_time})
+        if (a->size() != n) throw ConfigError(scene.source + ": corrupt state (array sizes)");
+    if (state.counter.size() != n)
+        throw ConfigError(scene.source + ": corrupt state (array sizes)");
+    disk_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+        disk_[i] = {state.x[i],  state.z[i],          state.vx[i],
+                    state.vz[i], state.local_time[i], state.counter[i]};
     last_collision_ = std::move(state.last_collision);
-    counter_ = std::move(state.counter);
     wall_draws_ = std::move(state.wall_draws);
     rapid_collisions_ = std::move(state.rapid_collisions);
     cell_ = std::move(state.cell);
@@ -90,37 +92,32 @@ Engine::Engine(const Scene& scene, EngineState state, EngineOptions options)
     books_ = state.books;
     if (step_time_) *step_time_ -= time_offset_;
     const std::size_t cells = static_cast<std::size_t>(grid_.columns()) * grid_.rows();
-    for (const auto* a : {&local_time_, &last_collision_})
-        if (a->size() != n) throw ConfigError(scene.source + ": corrupt state (array sizes)");
-    if (counter_.size() != n || wall_draws_.size() != n || rapid_collisions_.size() != n || cell_.size() != n ||
-        event_.size() != n || candidate_.size() != n)
+    if (last_collision_.size() != n || wall_draws_.size() != n || rapid_collisions_.size() != n ||
+        cell_.size() != n || event_.size() != n || candidate_.size() != n)
         throw ConfigError(scene.source + ": corrupt state (array sizes)");
     for (std::size_t i = 0; i < n; ++i)
         if (cell_[i] >= cells || event_[i].partner >= n || candidate_[i].partner >= n)
-            throw ConfigError(scene.source + ": the state's cell grid or events do not fit this scene "
-                                             "(changed width, cell size, grid height or gravity?)");
+            throw ConfigError(scene.source +
+                              ": the state's cell grid or events do not fit this scene "
+                              "(changed width, cell size, grid height or gravity?)");
     build_cells_and_queue(false);
 }
 
 void Engine::place(const std::vector<double>& x, const std::vector<double>& z,
                    const std::vector<double>& vx, const std::vector<double>& vz) {
     const std::size_t n = x.size();
-    x_ = x;
-    z_ = z;
-    vx_ = vx;
-    vz_ = vz;
-    local_time_.assign(n, 0.0);
+    disk_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) disk_[i] = {x[i], z[i], vx[i], vz[i], 0.0, 0};
     last_collision_.assign(n, -std::numeric_limits<double>::infinity());
-    counter_.assign(n, 0);
     wall_draws_.assign(n, 0);
     rapid_collisions_.assign(n, 0);
     event_.assign(n, Event{});
     candidate_.assign(n, Event{});
     cell_.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
-        x_[i] -= width_ * std::floor(x_[i] / width_);
-        if (x_[i] >= width_) x_[i] = 0.0;
-        cell_[i] = grid_.locate(x_[i], z_[i]);
+        disk_[i].x -= width_ * std::floor(disk_[i].x / width_);
+        if (disk_[i].x >= width_) disk_[i].x = 0.0;
+        cell_[i] = grid_.locate(disk_[i].x, disk_[i].z);
     }
     const double gap = min_gap_neighbours();
     if (gap < -1e-10) {
@@ -130,15 +127,15 @@ void Engine::place(const std::vector<double>& x, const std::vector<double>& z,
         throw ConfigError(message.str());
     }
     for (std::size_t i = 0; i < n; ++i) {
-        const bool below = z_[i] < 0.5 - 1e-10;
-        const bool above = scene_.top_wall_height && z_[i] > top_contact_height_ + 1e-10;
-        if (below || above || !std::isfinite(x_[i]) || !std::isfinite(z_[i]) ||
-            !std::isfinite(vx_[i]) || !std::isfinite(vz_[i])) {
+        const bool below = disk_[i].z < 0.5 - 1e-10;
+        const bool above = scene_.top_wall_height && disk_[i].z > top_contact_height_ + 1e-10;
+        if (below || above || !std::isfinite(disk_[i].x) || !std::isfinite(disk_[i].z) ||
+            !std::isfinite(disk_[i].vx) || !std::isfinite(disk_[i].vz)) {
             std::ostringstream message;
             message.precision(17);
-            message << scene_.source << ": initial state: disk " << i << " at (x, z) = (" << x_[i]
-                    << ", " << z_[i] << ") with velocity (" << vx_[i] << ", " << vz_[i]
-                    << ") is outside the box: valid range z in [0.5, "
+            message << scene_.source << ": initial state: disk " << i << " at (x, z) = ("
+                    << disk_[i].x << ", " << disk_[i].z << ") with velocity (" << disk_[i].vx
+                    << ", " << disk_[i].vz << ") is outside the box: valid range z in [0.5, "
                     << (scene_.top_wall_height ? top_contact_height_
                                                : std::numeric_limits<double>::infinity())
                     << "], finite values";
@@ -148,20 +145,25 @@ void Engine::place(const std::vector<double>& x, const std::vector<double>& z,
 }
 
 void Engine::build_cells_and_queue(bool predict_all) {
-    const auto n = static_cast<std::uint32_t>(x_.size());
-    if (options_.oracle) scan_queue_.reset(n);
-    else if (options_.queue == QueueKind::calendar) calendar_queue_.reset(n);
-    else heap_queue_.reset(n);
+    const auto n = static_cast<std::uint32_t>(disk_.size());
+    if (options_.oracle)
+        scan_queue_.reset(n);
+    else if (options_.queue == QueueKind::calendar)
+        calendar_queue_.reset(n);
+    else
+        heap_queue_.reset(n);
     if (!options_.oracle)
         for (std::uint32_t i = 0; i < n; ++i) grid_.insert(i, cell_[i]);
     for (std::uint32_t i = 0; i < n; ++i) {
-        if (predict_all) predict(i);
-        else queue_update(i, event_[i].time);
+        if (predict_all)
+            predict(i);
+        else
+            queue_update(i, event_[i].time);
     }
 }
 
 double Engine::height_at(std::uint32_t i, double dt) const {
-    return height_after(z_[i], vz_[i], gravity_, dt);
+    return height_after(disk_[i].z, disk_[i].vz, gravity_, dt);
 }
 
 // The multiple of the width nearest to dx. Nearly always 0: the branch avoids a libm call.
@@ -181,16 +183,16 @@ double Engine::minimum_image(double dx) const {
 // the fast engine and the oracle do the same arithmetic and agree bit for bit as long as their
 // event orders agree.
 void Engine::advance(std::uint32_t i) {
-    const double dt = now_ - local_time_[i];
+    const double dt = now_ - disk_[i].time;
     if (dt != 0.0) {
-        x_[i] += vx_[i] * dt;
-        z_[i] = height_at(i, dt);
-        vz_[i] = vertical_velocity_after(vz_[i], gravity_, dt);
-        local_time_[i] = now_;
+        disk_[i].x += disk_[i].vx * dt;
+        disk_[i].z = height_at(i, dt);
+        disk_[i].vz = vertical_velocity_after(disk_[i].vz, gravity_, dt);
+        disk_[i].time = now_;
     }
-    if (x_[i] < 0.0 || x_[i] >= width_) {
-        x_[i] -= width_ * std::floor(x_[i] / width_);
-        if (x_[i] >= width_) x_[i] = 0.0;
+    if (disk_[i].x < 0.0 || disk_[i].x >= width_) {
+        disk_[i].x -= width_ * std::floor(disk_[i].x / width_);
+        if (disk_[i].x >= width_) disk_[i].x = 0.0;
     }
 }
 
@@ -226,7 +228,7 @@ void Engine::process(std::uint32_t i) {
     ++counts_.events;
     const Event event = event_[i];
     if (event.time == last_event_time_) {
-        if (++same_time_events_ > 10 * static_cast<std::uint64_t>(x_.size()) +
+        if (++same_time_events_ > 10 * static_cast<std::uint64_t>(disk_.size()) +
                                       static_cast<std::uint64_t>(scene_.watchdog_collisions)) {
             std::ostringstream message;
             message.precision(17);
@@ -241,7 +243,7 @@ void Engine::process(std::uint32_t i) {
     }
     switch (event.kind) {
     case EventKind::pair:
-        if (counter_[event.partner] != event.partner_counter) {
+        if (disk_[event.partner].counter != event.partner_counter) {
             ++counts_.invalidated;
             predict(i);
             return;
@@ -250,25 +252,33 @@ void Engine::process(std::uint32_t i) {
         predict(i);
         predict(event.partner);
         return;
-    case EventKind::bottom_wall: bottom_wall_contact(i); return;
-    case EventKind::top_wall: top_wall_contact(i); return;
+    case EventKind::bottom_wall:
+        bottom_wall_contact(i);
+        return;
+    case EventKind::top_wall:
+        top_wall_contact(i);
+        return;
     case EventKind::cell_x_minus:
     case EventKind::cell_x_plus:
     case EventKind::cell_z_minus:
-    case EventKind::cell_z_plus: cross_cell(i, event.kind); return;
+    case EventKind::cell_z_plus:
+        cross_cell(i, event.kind);
+        return;
     case EventKind::horizon:
         ++counts_.horizon;
         predict(i);
         return;
-    case EventKind::none: predict(i); return;
+    case EventKind::none:
+        predict(i);
+        return;
     }
 }
 
 void Engine::collide(std::uint32_t i, std::uint32_t j) {
     advance(i);
     advance(j);
-    const double dx = minimum_image(x_[j] - x_[i]), dz = z_[j] - z_[i];
-    const double dvx = vx_[j] - vx_[i], dvz = vz_[j] - vz_[i];
+    const double dx = minimum_image(disk_[j].x - disk_[i].x), dz = disk_[j].z - disk_[i].z;
+    const double dvx = disk_[j].vx - disk_[i].vx, dvz = disk_[j].vz - disk_[i].vz;
     double restitution = scene_.restitution;
     if (restitution < 1.0 && (now_ - last_collision_[i] < scene_.tc_model_time ||
                               now_ - last_collision_[j] < scene_.tc_model_time)) {
@@ -276,16 +286,16 @@ void Engine::collide(std::uint32_t i, std::uint32_t j) {
         ++counts_.tc_firings;
     }
     const ImpulseResult impulse = collision_impulse(dx, dz, dvx, dvz, restitution);
-    vx_[i] += impulse.dvx_i;
-    vz_[i] += impulse.dvz_i;
-    vx_[j] -= impulse.dvx_i;
-    vz_[j] -= impulse.dvz_i;
+    disk_[i].vx += impulse.dvx_i;
+    disk_[i].vz += impulse.dvz_i;
+    disk_[j].vx -= impulse.dvx_i;
+    disk_[j].vz -= impulse.dvz_i;
     books_.dissipated_energy +=
         0.25 * (1.0 - restitution * restitution) * impulse.normal_speed * impulse.normal_speed;
     check_stall(i, j);
     last_collision_[i] = last_collision_[j] = now_;
-    ++counter_[i];
-    ++counter_[j];
+    ++disk_[i].counter;
+    ++disk_[j].counter;
     ++counts_.pair_collisions;
     if (log_) log_->push_back({EventKind::pair, std::min(i, j), std::max(i, j), time()});
 }
@@ -295,8 +305,10 @@ void Engine::check_stall(std::uint32_t i, std::uint32_t j) {
     // disk with many consecutive collisions, each very soon after the last, is stalling the
     // clock. Stop with a clear error rather than loop forever.
     for (const std::uint32_t k : {i, j}) {
-        if (now_ - last_collision_[k] < scene_.watchdog_interval) ++rapid_collisions_[k];
-        else rapid_collisions_[k] = 0;
+        if (now_ - last_collision_[k] < scene_.watchdog_interval)
+            ++rapid_collisions_[k];
+        else
+            rapid_collisions_[k] = 0;
         if (rapid_collisions_[k] > static_cast<std::uint64_t>(scene_.watchdog_collisions)) {
             std::ostringstream message;
             message.precision(17);
@@ -313,18 +325,18 @@ void Engine::check_stall(std::uint32_t i, std::uint32_t j) {
 
 void Engine::bottom_wall_contact(std::uint32_t i) {
     advance(i);
-    z_[i] = 0.5; // the contact height, up to the roundoff of the root
-    const double incoming = vz_[i];
+    disk_[i].z = 0.5; // the contact height, up to the roundoff of the root
+    const double incoming = disk_[i].vz;
     double outgoing = -incoming;
     if (scene_.bottom_wall == BottomWall::thermal) {
         const RandomStream random(scene_.seed, scene_.realization);
         const RandomBits bits = random.bits(Stream::thermal_wall, i, wall_draws_[i]++);
         outgoing = thermal_wall_speed(bits.word[0], scene_.wall_temperature);
     }
-    vz_[i] = outgoing;
+    disk_[i].vz = outgoing;
     books_.bottom_wall_momentum += outgoing - incoming;
     books_.bottom_wall_energy += 0.5 * (outgoing * outgoing - incoming * incoming);
-    ++counter_[i];
+    ++disk_[i].counter;
     ++counts_.bottom_wall_collisions;
     if (log_) log_->push_back({EventKind::bottom_wall, i, i, time()});
     predict(i);
@@ -332,10 +344,10 @@ void Engine::bottom_wall_contact(std::uint32_t i) {
 
 void Engine::top_wall_contact(std::uint32_t i) {
     advance(i);
-    z_[i] = top_contact_height_;
-    books_.top_wall_momentum += -2.0 * vz_[i];
-    vz_[i] = -vz_[i];
-    ++counter_[i];
+    disk_[i].z = top_contact_height_;
+    books_.top_wall_momentum += -2.0 * disk_[i].vz;
+    disk_[i].vz = -disk_[i].vz;
+    ++disk_[i].counter;
     ++counts_.top_wall_collisions;
     if (log_) log_->push_back({EventKind::top_wall, i, i, time()});
     predict(i);
@@ -346,10 +358,18 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
     std::uint32_t column = grid_.column_of(old_cell), row = grid_.row_of(old_cell);
     const std::uint32_t columns = grid_.columns();
     switch (kind) {
-    case EventKind::cell_x_plus: column = column + 1 == columns ? 0 : column + 1; break;
-    case EventKind::cell_x_minus: column = column == 0 ? columns - 1 : column - 1; break;
-    case EventKind::cell_z_plus: ++row; break;
-    default: --row; break;
+    case EventKind::cell_x_plus:
+        column = column + 1 == columns ? 0 : column + 1;
+        break;
+    case EventKind::cell_x_minus:
+        column = column == 0 ? columns - 1 : column - 1;
+        break;
+    case EventKind::cell_z_plus:
+        ++row;
+        break;
+    default:
+        --row;
+        break;
     }
     cell_[i] = grid_.cell(column, row);
     grid_.remove(i, old_cell);
@@ -372,7 +392,8 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
     auto consider = [&](double t, EventKind kind) {
         if (t < other.time) other = {t, 0, i, kind};
     };
-    const double ti = local_time_[i], xi = x_[i], zi = z_[i], vxi = vx_[i], vzi = vz_[i];
+    const double ti = disk_[i].time, xi = disk_[i].x, zi = disk_[i].z, vxi = disk_[i].vx,
+                 vzi = disk_[i].vz;
     const double age = now_ - ti;
     const double xi_now = xi + vxi * age;
     consider(std::max(now_, ti + fall_time(zi - 0.5, vzi, gravity_)), EventKind::bottom_wall);
@@ -382,29 +403,29 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
 
     Event pair{never, 0, i, EventKind::none};
     auto consider_partner = [&](std::uint32_t j) {
-        const double tj = local_time_[j];
+        const double tj = disk_[j].time;
         // The periodic image, chosen where the disks are now (neighbours: |dx| < width/2).
-        const double raw_now = x_[j] + vx_[j] * (now_ - tj) - xi_now;
+        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - tj) - xi_now;
         const double image = nearest_image(raw_now);
         double dx, dz, dvz, reference;
         if (tj >= ti) { // both at tj
             const double back = tj - ti;
             reference = tj;
-            dx = x_[j] - (xi + vxi * back) - image;
-            dz = z_[j] - height_after(zi, vzi, gravity_, back);
-            dvz = vz_[j] - vertical_velocity_after(vzi, gravity_, back);
+            dx = disk_[j].x - (xi + vxi * back) - image;
+            dz = disk_[j].z - height_after(zi, vzi, gravity_, back);
+            dvz = disk_[j].vz - vertical_velocity_after(vzi, gravity_, back);
         } else { // both at ti
             const double back = ti - tj;
             reference = ti;
-            dx = x_[j] + vx_[j] * back - xi - image;
+            dx = disk_[j].x + disk_[j].vx * back - xi - image;
             dz = height_at(j, back) - zi;
-            dvz = vertical_velocity_after(vz_[j], gravity_, back) - vzi;
+            dvz = vertical_velocity_after(disk_[j].vz, gravity_, back) - vzi;
         }
-        const double tau = pair_contact_time(dx, dz, vx_[j] - vxi, dvz, sigma_);
+        const double tau = pair_contact_time(dx, dz, disk_[j].vx - vxi, dvz, sigma_);
         if (tau == never) return;
         const double t = std::max(now_, reference + tau);
         if (t < pair.time || (t == pair.time && j < pair.partner))
-            pair = {t, counter_[j], j, EventKind::pair};
+            pair = {t, disk_[j].counter, j, EventKind::pair};
     };
 
     if (options_.oracle) {
@@ -413,7 +434,7 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
         // the image nearest at the check can come into contact.
         const double reach = 0.45 * (0.5 * width_ - sigma_);
         if (vxi != 0.0) consider(now_ + reach / std::fabs(vxi), EventKind::horizon);
-        for (std::uint32_t j = 0; j < x_.size(); ++j)
+        for (std::uint32_t j = 0; j < disk_.size(); ++j)
             if (j != i) consider_partner(j);
     } else {
         const std::uint32_t cell = cell_[i];
@@ -435,21 +456,23 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
                      EventKind::cell_z_minus);
 
         auto scan = [&](std::uint32_t c, std::uint32_t r) {
-            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none; j = grid_.next(j))
+            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
+                 j = grid_.next(j))
                 if (j != i) consider_partner(j);
         };
+        const std::uint32_t left = column == 0 ? columns - 1 : column - 1;
+        const std::uint32_t right = column + 1 == columns ? 0 : column + 1;
         const std::uint32_t row_low = row > 0 ? row - 1 : 0;
         const std::uint32_t row_high = row + 1 < rows ? row + 1 : row;
         const Event& previous = candidate_[i];
         const bool keep = crossed != EventKind::none && previous.kind == EventKind::pair &&
-                          counter_[previous.partner] == previous.partner_counter;
+                          disk_[previous.partner].counter == previous.partner_counter;
         if (keep) {
             pair = previous;
             switch (crossed) {
             case EventKind::cell_x_plus:
             case EventKind::cell_x_minus: {
-                const std::uint32_t c = crossed == EventKind::cell_x_plus ? (column + 1) % columns
-                                                                         : (column + columns - 1) % columns;
+                const std::uint32_t c = crossed == EventKind::cell_x_plus ? right : left;
                 for (std::uint32_t r = row_low; r <= row_high; ++r) scan(c, r);
                 break;
             }
@@ -458,16 +481,18 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
                 const bool up = crossed == EventKind::cell_z_plus;
                 if (up ? row + 1 < rows : row > 0) {
                     const std::uint32_t r = up ? row + 1 : row - 1;
-                    for (std::uint32_t k = 0; k < 3; ++k) scan((column + columns - 1 + k) % columns, r);
+                    scan(left, r);
+                    scan(column, r);
+                    scan(right, r);
                 }
                 break;
             }
-            default: break;
+            default:
+                break;
             }
         } else {
-            for (std::uint32_t k = 0; k < 3; ++k)
-                for (std::uint32_t r = row_low; r <= row_high; ++r)
-                    scan((column + columns - 1 + k) % columns, r);
+            for (const std::uint32_t c : {left, column, right})
+                for (std::uint32_t r = row_low; r <= row_high; ++r) scan(c, r);
         }
     }
     candidate_[i] = pair;
@@ -480,13 +505,13 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
 
 void Engine::apply_gravity_step() {
     // All trajectories change at once: bring every disk to now, then predict afresh.
-    const auto n = static_cast<std::uint32_t>(x_.size());
+    const auto n = static_cast<std::uint32_t>(disk_.size());
     for (std::uint32_t i = 0; i < n; ++i) advance(i);
     const double old_gravity = gravity_;
     gravity_ += scene_.gravity_step->delta;
     books_.gravity_impulse_offset += static_cast<double>(n) * (gravity_ - old_gravity) * time();
     gravity_step_done_ = true;
-    for (std::uint32_t i = 0; i < n; ++i) ++counter_[i];
+    for (std::uint32_t i = 0; i < n; ++i) ++disk_[i].counter;
     for (std::uint32_t i = 0; i < n; ++i) predict(i);
 }
 
@@ -494,8 +519,8 @@ void Engine::reorigin_clock() {
     // An integer shift keeps time_offset_ an exact integer (no rounding accumulates in it),
     // and subtracting it from times near now is exact (Sterbenz).
     const double shift = std::floor(now_);
-    for (std::size_t i = 0; i < x_.size(); ++i) {
-        local_time_[i] -= shift;
+    for (std::size_t i = 0; i < disk_.size(); ++i) {
+        disk_[i].time -= shift;
         last_collision_[i] -= shift;
         event_[i].time -= shift;
         candidate_[i].time -= shift;
@@ -504,11 +529,11 @@ void Engine::reorigin_clock() {
     last_event_time_ -= shift;
     time_offset_ += shift;
     if (step_time_) *step_time_ -= shift;
-    for (std::uint32_t i = 0; i < x_.size(); ++i) queue_update(i, event_[i].time);
+    for (std::uint32_t i = 0; i < disk_.size(); ++i) queue_update(i, event_[i].time);
 }
 
 double Engine::gravity_impulse() const {
-    return -static_cast<double>(x_.size()) * gravity_ * time() + books_.gravity_impulse_offset;
+    return -static_cast<double>(disk_.size()) * gravity_ * time() + books_.gravity_impulse_offset;
 }
 
 SystemSample Engine::sample() const {
@@ -519,13 +544,13 @@ SystemSample Engine::sample() const {
         kx_sum += vx * vx;
         kz_sum += vz * vz;
     });
-    const double n = static_cast<double>(x_.size());
+    const double n = static_cast<double>(disk_.size());
     const double kx = 0.5 * kx_sum / n, kz = 0.5 * kz_sum / n;
     return {time(), z_sum / n, vz_sum / n, kx + kz, kx, kz};
 }
 
 double Engine::min_gap_all_pairs() const {
-    std::vector<double> x(x_.size()), z(x_.size());
+    std::vector<double> x(disk_.size()), z(disk_.size());
     std::size_t k = 0;
     for_each_disk([&](double xi, double zi, double, double) {
         x[k] = xi;
@@ -543,7 +568,7 @@ double Engine::min_gap_all_pairs() const {
 double Engine::min_gap_neighbours() const {
     // Disks binned into unit cells (sorted by cell key); only pairs in adjacent cells can be
     // closer than one diameter, so the result equals min_gap_all_pairs() whenever that is < 0.
-    const auto n = x_.size();
+    const auto n = disk_.size();
     const auto columns = static_cast<std::int64_t>(std::floor(width_));
     const double cell_width = width_ / static_cast<double>(columns);
     std::vector<double> x(n), z(n);
@@ -555,7 +580,8 @@ double Engine::min_gap_neighbours() const {
     std::vector<std::pair<std::int64_t, std::uint32_t>> keyed(n);
     auto key_of = [&](std::int64_t column, std::int64_t row) { return row * columns + column; };
     for (std::uint32_t i = 0; i < n; ++i) {
-        const auto column = std::min<std::int64_t>(columns - 1, static_cast<std::int64_t>(x[i] / cell_width));
+        const auto column =
+            std::min<std::int64_t>(columns - 1, static_cast<std::int64_t>(x[i] / cell_width));
         keyed[i] = {key_of(column, static_cast<std::int64_t>(std::floor(z[i]))), i};
     }
     std::sort(keyed.begin(), keyed.end());
@@ -564,11 +590,13 @@ double Engine::min_gap_neighbours() const {
         const std::int64_t row = key / columns, column = key % columns;
         for (std::int64_t dr = -1; dr <= 1; ++dr)
             for (std::int64_t dc = -1; dc <= 1; ++dc) {
-                const std::int64_t c = (column + dc + columns) % columns, neighbour = key_of(c, row + dr);
+                const std::int64_t c = (column + dc + columns) % columns,
+                                   neighbour = key_of(c, row + dr);
                 auto it = std::lower_bound(keyed.begin(), keyed.end(), std::pair{neighbour, 0u});
                 for (; it != keyed.end() && it->first == neighbour; ++it) {
                     if (it->second <= i) continue;
-                    const double dx = minimum_image(x[it->second] - x[i]), dz = z[it->second] - z[i];
+                    const double dx = minimum_image(x[it->second] - x[i]),
+                                 dz = z[it->second] - z[i];
                     gap = std::min(gap, std::sqrt(dx * dx + dz * dz) - sigma_);
                 }
             }
@@ -577,7 +605,7 @@ double Engine::min_gap_neighbours() const {
 }
 
 std::size_t Engine::memory_bytes() const {
-    const std::size_t n = x_.size();
+    const std::size_t n = disk_.size();
     const std::size_t per_disk = 6 * sizeof(double) + 3 * sizeof(std::uint64_t) +
                                  sizeof(std::uint32_t) + 2 * sizeof(Event) +
                                  2 * sizeof(std::uint32_t) /* cell links */;
@@ -589,13 +617,15 @@ std::size_t Engine::memory_bytes() const {
 
 EngineState Engine::state() const {
     EngineState s;
-    s.x = x_;
-    s.z = z_;
-    s.vx = vx_;
-    s.vz = vz_;
-    s.local_time = local_time_;
+    for (const Disk& d : disk_) {
+        s.x.push_back(d.x);
+        s.z.push_back(d.z);
+        s.vx.push_back(d.vx);
+        s.vz.push_back(d.vz);
+        s.local_time.push_back(d.time);
+        s.counter.push_back(d.counter);
+    }
     s.last_collision = last_collision_;
-    s.counter = counter_;
     s.wall_draws = wall_draws_;
     s.rapid_collisions = rapid_collisions_;
     s.cell = cell_;

@@ -107,7 +107,7 @@ class Engine {
 
     double time() const { return time_offset_ + now_; }
     double gravity() const { return gravity_; }
-    int particles() const { return static_cast<int>(x_.size()); }
+    int particles() const { return static_cast<int>(disk_.size()); }
     const Scene& scene() const { return scene_; }
     const EventCounts& counts() const { return counts_; }
     const Bookkeeping& books() const { return books_; }
@@ -117,9 +117,10 @@ class Engine {
     // Calls f(x, z, vx, vz) for every disk at the current time, in index order.
     template <class F>
     void for_each_disk(F&& f) const {
-        for (std::uint32_t i = 0; i < x_.size(); ++i) {
-            const double dt = now_ - local_time_[i];
-            f(x_[i] + vx_[i] * dt, height_at(i, dt), vx_[i], vz_[i] - gravity_ * dt);
+        for (std::uint32_t i = 0; i < disk_.size(); ++i) {
+            const double dt = now_ - disk_[i].time;
+            f(disk_[i].x + disk_[i].vx * dt, height_at(i, dt), disk_[i].vx,
+              disk_[i].vz - gravity_ * dt);
         }
     }
 
@@ -153,9 +154,12 @@ class Engine {
     double nearest_image(double dx) const;
 
     void queue_update(std::uint32_t i, double t) {
-        if (options_.oracle) scan_queue_.update(i, t);
-        else if (options_.queue == QueueKind::calendar) calendar_queue_.update(i, t);
-        else heap_queue_.update(i, t);
+        if (options_.oracle)
+            scan_queue_.update(i, t);
+        else if (options_.queue == QueueKind::calendar)
+            calendar_queue_.update(i, t);
+        else
+            heap_queue_.update(i, t);
     }
     std::uint32_t queue_top() const {
         if (options_.oracle) return scan_queue_.top();
@@ -166,8 +170,15 @@ class Engine {
     EngineOptions options_;
     double width_, sigma_ = 1.0, top_contact_height_;
     std::optional<double> step_time_; // relative to time_offset_
-    std::vector<double> x_, z_, vx_, vz_, local_time_, last_collision_;
-    std::vector<std::uint64_t> counter_, wall_draws_, rapid_collisions_;
+    // What predict() reads of every neighbour, in one cache line's worth (48 bytes) per disk
+    // instead of six arrays: the state at the disk's local time and its velocity counter.
+    struct Disk {
+        double x, z, vx, vz, time;
+        std::uint64_t counter;
+    };
+    std::vector<Disk> disk_;
+    std::vector<double> last_collision_;
+    std::vector<std::uint64_t> wall_draws_, rapid_collisions_;
     std::vector<std::uint32_t> cell_;
     std::vector<Event> event_;
     std::vector<Event> candidate_; // best pair found since the last full search

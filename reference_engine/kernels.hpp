@@ -3,6 +3,7 @@
 // the cancellation-free form of the quadratic formula.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -55,8 +56,9 @@ inline double rise_time(double rise, double vz, double gravity) {
 
 // Time until a coordinate moving at constant velocity v leaves [low, high).
 inline double linear_exit_time(double position, double v, double low, double high) {
-    if (v > 0.0) return std::fmax(0.0, (high - position) / v);
-    if (v < 0.0) return std::fmax(0.0, (low - position) / v);
+    // std::max, not std::fmax: the same for numbers, and inlined (fmax is a libm call).
+    if (v > 0.0) return std::max(0.0, (high - position) / v);
+    if (v < 0.0) return std::max(0.0, (low - position) / v);
     return never;
 }
 
