@@ -1,0 +1,254 @@
+// speed_accuracy: how much computer a given error bar costs. On the quick-scale column of
+// verify's r1_equilibrium (N = 200, L = 100, g = 0.05, r = 1) and on the same column at
+// r = 0.99, it measures (with verify's own measure_stationary / measure_response) the standard
+// errors of T_eff = M <V_z^2>, of K-bar and of T_FDR (the temperature that makes the FDR hold
+// over the band, fitted as in r1_equilibrium: the accuracy of the band statistic) against the
+// CPU seconds spent, as the number of realizations and the record length grow; and, at r = 1,
+// the error of the linear-response estimate against dg/g at equal cost (same realizations).
+//   speed_accuracy [--smoke] --out speed_accuracy.json
+// --smoke: tiny sizes, seconds (the CTest run); the figures then mean nothing.
+#include "column_scenes.hpp"
+#include "fdr.hpp"
+#include "fdr_measurement.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace gfdr;
+using namespace gfdr::verify;
+
+// CPU seconds of the whole process (all threads): what the measurement costs, whatever the
+// machine's load does to the wall clock.
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct Setup {
+    Scene scene;
+    EngineState start;
+    double c_over_g, decorrelation, integration_time, tail_time, omega_high;
+    std::size_t segment;
+    CaseOptions options;
+};
+
+Setup make_setup(double restitution, bool smoke) {
+    Setup s;
+    s.scene = column_scene("speed_accuracy", 200, 100.0, 0.05, restitution, 1);
+    s.scene.sample_interval = 1.0;
+    s.c_over_g = std::sqrt(2.0) / s.scene.gravity;
+    s.decorrelation = 10.0 * s.c_over_g;
+    s.integration_time = 12.0 * s.c_over_g;
+    s.tail_time = 8.0 * s.c_over_g;
+    s.omega_high = 12.0 / s.c_over_g;
+    s.segment = smoke ? 256 : 1024;
+    s.options.threads = 2;
+    s.options.quiet = true;
+    s.start = equilibrate(s.scene, (smoke ? 2.0 : 40.0) * s.c_over_g);
+    return s;
+}
+
+analysis::FrequencyGrid band_grid(const Setup& s, const analysis::SpectrumEstimate& spectrum) {
+    analysis::FrequencyGrid grid{spectrum.frequency_resolution(), spectrum.first_reliable_bin, 0};
+    while (grid.omega(grid.count) <= s.omega_high) ++grid.count;
+    return grid;
+}
+
+// T_FDR/T0 and its error from the band, and the band chi^2, as r1_equilibrium computes them.
+nlohmann::json fdr_fit(const Setup& s, const StationaryMeasurement& stationary,
+                       const ResponseMeasurement& response, const analysis::FrequencyGrid& grid) {
+    const std::vector<double> t0(stationary.effective_temperature.size(), 1.0);
+    const auto fdr = analysis::compare_fdr(stationary.spectrum, t0, response.response, grid,
+                                           response.response.realizations);
+    const double response_resolution = 2.0 * M_PI / (1.1 * s.integration_time);
+    const std::size_t stride = analysis::band_stride(
+        grid.spacing, analysis::independent_bin_stride(stationary.spectrum.window),
+        response_resolution);
+    const auto band = analysis::fdr_band_statistic(fdr, grid.omega(0), s.omega_high, stride);
+    double kappa = 1.0, kappa_error = 0.0;
+    for (int iteration = 0; iteration < 30; ++iteration) {
+        double numerator = 0, denominator = 0;
+        for (std::size_t j = 0; j < grid.count; j += stride) {
+            const double w = 1.0 / (fdr.lhs_error[j] * fdr.lhs_error[j] +
+                                    kappa * kappa * fdr.rhs_error[j] * fdr.rhs_error[j]);
+            numerator += w * fdr.lhs[j] * fdr.rhs[j];
+            denominator += w * fdr.rhs[j] * fdr.rhs[j];
+        }
+        kappa = numerator / denominator;
+        kappa_error = 1.0 / std::sqrt(denominator);
+    }
+    return {{"t_fdr", kappa},
+            {"t_fdr_error", kappa_error},
+            {"band_chi_square", band.chi_square},
+            {"band_points", band.points}};
+}
+
+struct Timed {
+    StationaryMeasurement stationary;
+    double cpu;
+};
+
+Timed stationary_run(const Setup& s, int realizations, int segments) {
+    const double before = cpu_seconds();
+    StationaryMeasurement m = measure_stationary(s.scene, s.start, realizations, s.decorrelation,
+                                                 s.segment, segments, s.options, "stationary");
+    return {std::move(m), cpu_seconds() - before};
+}
+
+ResponseMeasurement response_run(const Setup& s, double relative_step, int realizations,
+                                 const analysis::FrequencyGrid& grid, double height, double* cpu) {
+    const double before = cpu_seconds();
+    ResponseMeasurement m =
+        measure_response(s.scene, s.start, relative_step, realizations, s.decorrelation,
+                         s.integration_time, s.tail_time, grid, height, s.options, "response");
+    *cpu = cpu_seconds() - before;
+    return m;
+}
+
+nlohmann::json stationary_point(const Timed& t, int realizations, int segments,
+                                std::size_t segment) {
+    return {{"realizations", realizations},
+            {"segments", segments},
+            {"record_length", static_cast<double>(segments) * static_cast<double>(segment)},
+            {"cpu_seconds", t.cpu},
+            {"events", t.stationary.events},
+            {"t_eff", t.stationary.temperature.mean},
+            {"t_eff_error", t.stationary.temperature.error},
+            {"k_bar", t.stationary.kinetic.mean},
+            {"k_bar_error", t.stationary.kinetic.error}};
+}
+
+// Realizations grow at a fixed record, then the record grows at fixed realizations; each
+// stationary point gets its T_FDR from one response measurement (its cost is listed apart).
+nlohmann::json sweep(const char* name, double restitution, bool smoke, bool response_sweeps) {
+    std::fprintf(stderr, "%s: equilibrating\n", name);
+    const Setup s = make_setup(restitution, smoke);
+    const std::vector<int> realization_counts =
+        smoke ? std::vector<int>{2, 4} : std::vector<int>{8, 16, 32, 64, 128};
+    const std::vector<int> segment_counts = smoke ? std::vector<int>{1} : std::vector<int>{2, 4};
+    const int base_segments = smoke ? 2 : 8, record_realizations = smoke ? 2 : 16;
+    std::vector<std::pair<std::pair<int, int>, Timed>> runs;
+    for (const int r : realization_counts) {
+        std::fprintf(stderr, "%s: %d realizations x %d segments\n", name, r, base_segments);
+        runs.push_back({{r, base_segments}, stationary_run(s, r, base_segments)});
+    }
+    for (const int segments : segment_counts) {
+        std::fprintf(stderr, "%s: %d realizations x %d segments\n", name, record_realizations,
+                     segments);
+        runs.push_back(
+            {{record_realizations, segments}, stationary_run(s, record_realizations, segments)});
+    }
+    const StationaryMeasurement& best =
+        runs[realization_counts.size() - 1].second.stationary; // the most realizations
+    const analysis::FrequencyGrid grid = band_grid(s, best.spectrum);
+    const double reference_step = 0.2;
+    const int reference_realizations = smoke ? 8 : 400;
+    std::fprintf(stderr, "%s: response, dg/g = %.2f, %d realizations per sign\n", name,
+                 reference_step, reference_realizations);
+    double reference_cpu = 0.0;
+    const ResponseMeasurement reference = response_run(s, reference_step, reference_realizations,
+                                                       grid, best.height.mean, &reference_cpu);
+
+    nlohmann::json out;
+    out["scene"] = {{"particles", s.scene.particles}, {"width", s.scene.width},
+                    {"gravity", s.scene.gravity},     {"restitution", s.scene.restitution},
+                    {"segment_length", s.segment},    {"decorrelation_time", s.decorrelation}};
+    for (const auto& [size, run] : runs) {
+        nlohmann::json point = stationary_point(run, size.first, size.second, s.segment);
+        point["fdr"] = fdr_fit(s, run.stationary, reference, grid);
+        if (size.second == base_segments) out["by_realizations"].push_back(point);
+        if (size.first == record_realizations) out["by_record_length"].push_back(point);
+    }
+    out["reference_response"] = {{"relative_step", reference_step},
+                                 {"realizations_per_sign", reference_realizations},
+                                 {"cpu_seconds", reference_cpu}};
+    if (!response_sweeps) return out;
+
+    // The response: more realizations at dg/g = 0.2, then dg/g at equal cost.
+    const std::vector<int> response_counts =
+        smoke ? std::vector<int>{4} : std::vector<int>{50, 100, 200};
+    for (const int r : response_counts) {
+        std::fprintf(stderr, "%s: response, %d realizations per sign\n", name, r);
+        double cpu = 0.0;
+        const ResponseMeasurement m =
+            response_run(s, reference_step, r, grid, best.height.mean, &cpu);
+        nlohmann::json point = fdr_fit(s, best, m, grid);
+        point["realizations_per_sign"] = r;
+        point["cpu_seconds"] = cpu;
+        out["response_by_realizations"].push_back(point);
+    }
+    nlohmann::json reference_point = fdr_fit(s, best, reference, grid);
+    reference_point["realizations_per_sign"] = reference_realizations;
+    reference_point["cpu_seconds"] = reference_cpu;
+    out["response_by_realizations"].push_back(reference_point);
+
+    const int equal_cost = smoke ? 4 : 200;
+    for (const double step :
+         smoke ? std::vector<double>{0.4} : std::vector<double>{0.05, 0.1, 0.2, 0.4}) {
+        std::fprintf(stderr, "%s: response, dg/g = %.2f, %d realizations per sign\n", name, step,
+                     equal_cost);
+        double cpu = 0.0;
+        const ResponseMeasurement m =
+            response_run(s, step, equal_cost, grid, best.height.mean, &cpu);
+        // The linear-response estimate's error: statistical (chi'' errors relative to the peak)
+        // and the finite-step remainder, dg/g times the half-difference of the +dg and -dg
+        // estimates (the first-order term the average cancels), as r1_equilibrium adds it.
+        double peak = 0.0, statistical = 0.0, nonlinear = 0.0;
+        for (std::size_t j = 0; j < grid.count; ++j) {
+            peak = std::max(peak, std::fabs(m.response.imag_part[j]));
+            statistical += m.response.imag_error[j];
+            nonlinear =
+                std::max(nonlinear, 0.5 * std::fabs(m.plus.imag_part[j] - m.minus.imag_part[j]));
+        }
+        statistical /= static_cast<double>(grid.count);
+        nlohmann::json point = fdr_fit(s, best, m, grid);
+        point["relative_step"] = step;
+        point["realizations_per_sign"] = equal_cost;
+        point["cpu_seconds"] = cpu;
+        point["chi2_statistical_relative"] = statistical / peak;
+        point["chi2_first_order_relative"] = nonlinear / peak;
+        point["chi2_remainder_relative"] = step * nonlinear / peak;
+        out["response_by_step"].push_back(point);
+    }
+    return out;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    bool smoke = false;
+    std::string out_path = "speed_accuracy.json";
+    for (int k = 1; k < argc; ++k) {
+        const std::string arg = argv[k];
+        if (arg == "--smoke")
+            smoke = true;
+        else if (arg == "--out" && k + 1 < argc)
+            out_path = argv[++k];
+        else {
+            std::fprintf(stderr, "usage: speed_accuracy [--smoke] [--out FILE.json]\n");
+            return 2;
+        }
+    }
+    const double start = cpu_seconds();
+    nlohmann::json result;
+    result["r1_equilibrium"] = sweep("r1_equilibrium", 1.0, smoke, true);
+    result["r0.99"] = sweep("r0.99", 0.99, smoke, false);
+    result["total_cpu_seconds"] = cpu_seconds() - start;
+    std::ofstream file(out_path);
+    file << result.dump(1) << "\n";
+    if (!file) {
+        std::fprintf(stderr, "cannot write %s\n", out_path.c_str());
+        return 2;
+    }
+    std::fprintf(stderr, "wrote %s (%.0f CPU s)\n", out_path.c_str(), cpu_seconds() - start);
+    return 0;
+}
