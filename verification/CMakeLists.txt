@@ -1,8 +1,15 @@
+# The ensemble runner and the FDR measurements, shared by verify and reproduce.
+add_library(gfdr_measure STATIC
+  check.cpp
+  ensemble.cpp
+  progress.cpp
+  cases/fdr_measurement.cpp)
+target_include_directories(gfdr_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cases)
+target_link_libraries(gfdr_measure PUBLIC gfdr_engine gfdr_analysis GSL::gsl)
+
 add_executable(verify
   verify.cpp
   cases.cpp
-  check.cpp
-  ensemble.cpp
   hard_disk_eos.cpp
   cases/boltzmann_profile.cpp
   cases/equipartition_r1.cpp
@@ -10,10 +17,9 @@ add_executable(verify
   cases/stability.cpp
   cases/response_linearity.cpp
   cases/r1_equilibrium.cpp
-  cases/fdr_measurement.cpp
   cases/scaling_collapse_g.cpp)
 target_include_directories(verify PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(verify PRIVATE gfdr_engine gfdr_analysis GSL::gsl CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(verify PRIVATE gfdr_measure CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every case at quick scale (label verification), then its outputs against golden_data/

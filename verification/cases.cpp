@@ -1,7 +1,5 @@
 #include "cases.hpp"
 
-#include <cstdio>
-
 namespace gfdr::verify {
 
 const std::vector<CaseInfo>& all_cases() {
@@ -29,12 +27,6 @@ const std::vector<CaseInfo>& all_cases() {
          "4x the TC realizations, 1200 step realizations per sign at dg/g = 0.01, 0.1, 0.3: ~3e9 events, ~15 CPU minutes", stability},
     };
     return cases;
-}
-
-void report_progress(const CaseOptions& options, const std::string& stage, int done, int total) {
-    if (options.quiet) return;
-    std::fprintf(stderr, "\r[verify] %s: %d / %d realizations   ", stage.c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
 }
 
 } // namespace gfdr::verify

@@ -16,9 +16,7 @@ EngineState equilibrate(const Scene& scene, double time) {
     return engine.state();
 }
 
-namespace {
-
-Realization run_one(const EnsemblePlan& plan, const EngineState& start, int index) {
+Realization run_realization(const EnsemblePlan& plan, const EngineState& start, int index) {
     Scene scene = plan.scene;
     scene.realization = static_cast<std::uint64_t>(index);
     if (scene.gravity_step) scene.gravity_step->time += plan.decorrelation;
@@ -55,10 +53,13 @@ Realization run_one(const EnsemblePlan& plan, const EngineState& start, int inde
     r.counts_end = engine.counts();
     r.gravity_impulse_end = engine.gravity_impulse();
     if (plan.record_profile) r.profile = profile.rows();
+    if (plan.record_snapshot)
+        engine.for_each_disk([&](double x, double z, double, double) {
+            r.snapshot_x.push_back(x);
+            r.snapshot_z.push_back(z);
+        });
     return r;
 }
-
-} // namespace
 
 std::vector<Realization> run_ensemble(const EnsemblePlan& plan, const EngineState& start,
                                       const std::function<void(int, int)>& progress) {
@@ -69,7 +70,7 @@ std::vector<Realization> run_ensemble(const EnsemblePlan& plan, const EngineStat
     auto worker = [&] {
         for (int k; (k = next++) < plan.realizations;) {
             try {
-                results[static_cast<std::size_t>(k)] = run_one(plan, start, k);
+                results[static_cast<std::size_t>(k)] = run_realization(plan, start, k);
             } catch (...) {
                 std::lock_guard lock(failure_mutex);
                 if (!failure) failure = std::current_exception();

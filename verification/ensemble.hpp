@@ -22,6 +22,7 @@ struct Realization {
     double gravity_impulse_start = 0.0, gravity_impulse_end = 0.0;
     // Disk velocities at the sample times, binned (bins of velocity_bin_width centred on 0).
     std::vector<double> vx_histogram, vz_histogram;
+    std::vector<double> snapshot_x, snapshot_z; // disk positions at the end (if asked for)
 };
 
 struct EnsemblePlan {
@@ -33,11 +34,16 @@ struct EnsemblePlan {
     int velocity_bins = 0;             // 0: no velocity histograms
     double velocity_bin_width = 0.25;  // in (k_B T0 / m)^(1/2)
     int threads = 1;
+    bool record_snapshot = false;      // keep the disk positions at the end of the record
 };
 
 // Runs the base scene from its random initial state for `time` and returns the final raw
 // state (the stationary state the realizations branch from).
 EngineState equilibrate(const Scene& scene, double time);
+
+// Realization `index` of the plan: branches from `start` with its own wall streams, decorrelates,
+// records. Depends only on (plan, start, index), never on which thread or process runs it.
+Realization run_realization(const EnsemblePlan& plan, const EngineState& start, int index);
 
 // Calls progress(done, total) from a reporting thread while realizations run.
 std::vector<Realization> run_ensemble(const EnsemblePlan& plan, const EngineState& start,

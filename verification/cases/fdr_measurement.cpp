@@ -65,16 +65,40 @@ void taper_window(std::vector<std::vector<double>>& heights, std::size_t integra
 
 } // namespace
 
-StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& start, int realizations,
-                                         double decorrelation, std::size_t segment_length, int segments,
-                                         const CaseOptions& options, const std::string& label) {
-    const double record = scene.sample_interval * static_cast<double>(segment_length * segments - 1);
-    EnsemblePlan plan{scene, realizations, decorrelation, record, false, 0, 0.25, options.threads};
-    const auto runs =
-        run_ensemble(plan, start, [&](int d, int t) { report_progress(options, label + " stationary", d, t); });
+std::vector<std::vector<double>> concatenate_groups(const std::vector<std::vector<double>>& series,
+                                                    std::size_t groups) {
+    if (groups == 0 || groups >= series.size()) return series;
+    std::vector<std::vector<double>> grouped(groups);
+    for (std::size_t r = 0; r < series.size(); ++r)
+        grouped[r % groups].insert(grouped[r % groups].end(), series[r].begin(), series[r].end());
+    return grouped;
+}
+
+std::vector<std::vector<double>> group_means(const std::vector<std::vector<double>>& series, std::size_t groups) {
+    if (groups == 0 || groups >= series.size()) return series;
+    std::size_t length = series[0].size();
+    for (const auto& s : series) length = std::min(length, s.size());
+    std::vector<std::vector<double>> means(groups, std::vector<double>(length, 0.0));
+    std::vector<double> members(groups, 0.0);
+    for (std::size_t r = 0; r < series.size(); ++r) members[r % groups] += 1.0;
+    for (std::size_t r = 0; r < series.size(); ++r)
+        for (std::size_t t = 0; t < length; ++t) means[r % groups][t] += series[r][t] / members[r % groups];
+    return means;
+}
+
+std::vector<double> group_means(const std::vector<double>& values, std::size_t groups) {
+    std::vector<std::vector<double>> as_series;
+    for (double v : values) as_series.push_back({v});
+    std::vector<double> means;
+    for (const auto& m : group_means(as_series, groups)) means.push_back(m[0]);
+    return means;
+}
+
+StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Realization>& runs,
+                                        std::size_t segment_length, std::size_t groups) {
     StationaryMeasurement m;
     std::vector<std::vector<double>> heights;
-    std::vector<double> kinetic, height;
+    std::vector<double> kinetic, height, temperature;
     for (const Realization& r : runs) {
         std::vector<double> z;
         double k = 0, v2 = 0, zsum = 0;
@@ -88,7 +112,7 @@ StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& 
         heights.push_back(std::move(z));
         kinetic.push_back(k / n);
         height.push_back(zsum / n);
-        m.effective_temperature.push_back(scene.particles * v2 / n);
+        temperature.push_back(scene.particles * v2 / n);
         m.events += static_cast<double>(r.counts_end.events);
     }
     analysis::SpectrumOptions spectrum_options;
@@ -96,31 +120,41 @@ StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& 
     spectrum_options.segment_length = segment_length;
     spectrum_options.window = analysis::SpectralWindow::hann;
     spectrum_options.keep_per_realization = true;
-    m.spectrum = analysis::estimate_power_spectrum(heights, spectrum_options);
-    m.kinetic = mean_error(kinetic);
+    m.spectrum = analysis::estimate_power_spectrum(concatenate_groups(heights, groups), spectrum_options);
+    m.effective_temperature = group_means(temperature, groups);
+    m.kinetic = mean_error(group_means(kinetic, groups));
     m.temperature = mean_error(m.effective_temperature);
-    m.height = mean_error(height);
+    m.height = mean_error(group_means(height, groups));
     return m;
 }
 
-ResponseMeasurement measure_response(const Scene& scene, const EngineState& start, double relative_step,
-                                     int realizations, double decorrelation, double integration_time,
-                                     double tail_time, const analysis::FrequencyGrid& grid,
-                                     double stationary_height, const CaseOptions& options,
-                                     const std::string& label) {
+StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& start, int realizations,
+                                         double decorrelation, std::size_t segment_length, int segments,
+                                         const CaseOptions& options, const std::string& label) {
+    const double record = scene.sample_interval * static_cast<double>(segment_length * segments - 1);
+    EnsemblePlan plan{scene, realizations, decorrelation, record, false, 0, 0.25, options.threads};
+    const auto runs =
+        run_ensemble(plan, start, [&](int d, int t) { report_progress(options, label + " stationary", d, t); });
+    return reduce_stationary(scene, runs, segment_length);
+}
+
+Scene stepped_scene(const Scene& scene, double relative_step, double sign) {
+    Scene stepped = scene;
+    stepped.gravity_step = GravityStep{0.0, sign * relative_step * scene.gravity};
+    // Distinct realization streams for the two signs.
+    stepped.seed = scene.seed * 2 + (sign > 0 ? 0 : 1);
+    return stepped;
+}
+
+ResponseMeasurement reduce_response(const Scene& scene, double relative_step, const std::vector<Realization>& plus,
+                                    const std::vector<Realization>& minus, double integration_time,
+                                    const analysis::FrequencyGrid& grid, double stationary_height,
+                                    std::size_t groups, bool scaling) {
     ResponseMeasurement m;
-    m.realizations = realizations;
+    m.realizations = static_cast<int>(plus.size());
     const auto integration_samples = static_cast<std::size_t>(integration_time / scene.sample_interval + 0.5);
     for (const double sign : {+1.0, -1.0}) {
-        Scene stepped = scene;
-        stepped.gravity_step = GravityStep{0.0, sign * relative_step * scene.gravity};
-        // Distinct realization streams for the two signs.
-        stepped.seed = scene.seed * 2 + (sign > 0 ? 0 : 1);
-        EnsemblePlan plan{stepped, realizations, decorrelation, integration_time + tail_time, false, 0, 0.25,
-                          options.threads};
-        const auto runs = run_ensemble(plan, start, [&](int d, int t) {
-            report_progress(options, label + (sign > 0 ? " +dg steps" : " -dg steps"), d, t);
-        });
+        const std::vector<Realization>& runs = sign > 0 ? plus : minus;
         std::vector<std::vector<double>> heights;
         std::vector<double> velocity0;
         for (const Realization& r : runs) {
@@ -130,21 +164,21 @@ ResponseMeasurement measure_response(const Scene& scene, const EngineState& star
             velocity0.push_back(r.samples[0].Vz);
             m.events += static_cast<double>(r.counts_end.events);
         }
+        // Control variates and the taper act on each realization (both are linear in its
+        // record given the fitted coefficients), the estimators on the group means.
         remove_initial_fluctuation(heights, velocity0, stationary_height);
-        analysis::StepResponseOptions relaxation_options;
-        relaxation_options.sample_interval = scene.sample_interval;
-        relaxation_options.total_mass = scene.particles;
-        relaxation_options.delta_g = stepped.gravity_step->delta;
-        relaxation_options.integration_samples = integration_samples;
-        (sign > 0 ? m.relaxation_plus : m.relaxation_minus) = analysis::mean_relaxation(heights, relaxation_options);
-        taper_window(heights, integration_samples);
         analysis::StepResponseOptions response_options;
         response_options.sample_interval = scene.sample_interval;
         response_options.total_mass = scene.particles;
-        response_options.delta_g = stepped.gravity_step->delta;
+        response_options.delta_g = sign * relative_step * scene.gravity;
         response_options.integration_samples = integration_samples;
+        (sign > 0 ? m.relaxation_plus : m.relaxation_minus) =
+            analysis::mean_relaxation(group_means(heights, groups), response_options);
+        taper_window(heights, integration_samples);
+        const auto means = group_means(heights, groups);
         (sign > 0 ? m.plus : m.minus) =
-            analysis::linear_response_by_scaling(heights, grid, response_options, scene.gravity);
+            scaling ? analysis::linear_response_by_scaling(means, grid, response_options, scene.gravity)
+                    : analysis::step_response_spectrum(means, grid, response_options);
     }
     m.response = m.plus;
     for (std::size_t k = 0; k < grid.count; ++k) {
@@ -153,7 +187,26 @@ ResponseMeasurement measure_response(const Scene& scene, const EngineState& star
         m.response.real_error[k] = 0.5 * std::hypot(m.plus.real_error[k], m.minus.real_error[k]);
         m.response.imag_error[k] = 0.5 * std::hypot(m.plus.imag_error[k], m.minus.imag_error[k]);
     }
-    m.response.realizations = 2 * static_cast<std::size_t>(realizations);
+    m.response.realizations = 2 * m.plus.realizations;
+    return m;
+}
+
+ResponseMeasurement measure_response(const Scene& scene, const EngineState& start, double relative_step,
+                                     int realizations, double decorrelation, double integration_time,
+                                     double tail_time, const analysis::FrequencyGrid& grid,
+                                     double stationary_height, const CaseOptions& options,
+                                     const std::string& label) {
+    std::vector<Realization> runs[2];
+    for (const double sign : {+1.0, -1.0}) {
+        EnsemblePlan plan{stepped_scene(scene, relative_step, sign), realizations, decorrelation,
+                          integration_time + tail_time, false, 0, 0.25, options.threads};
+        runs[sign > 0 ? 0 : 1] = run_ensemble(plan, start, [&](int d, int t) {
+            report_progress(options, label + (sign > 0 ? " +dg steps" : " -dg steps"), d, t);
+        });
+    }
+    ResponseMeasurement m = reduce_response(scene, relative_step, runs[0], runs[1], integration_time, grid,
+                                            stationary_height);
+    m.realizations = realizations;
     return m;
 }
 

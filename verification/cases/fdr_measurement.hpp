@@ -17,6 +17,23 @@ struct StationaryMeasurement {
     double events = 0.0;
 };
 
+// Realizations that branch from the same state share its slow fluctuations: errors must come
+// from the spread over independent groups. Realization r belongs to group r % groups; groups = 0
+// makes every realization its own group.
+// Each group's series, concatenated in realization order (for spectra: the records become
+// segments of one group "realization", whose segments are not assumed independent).
+std::vector<std::vector<double>> concatenate_groups(const std::vector<std::vector<double>>& series,
+                                                    std::size_t groups);
+// Each group's element-wise mean series (for estimators linear in the data).
+std::vector<std::vector<double>> group_means(const std::vector<std::vector<double>>& series, std::size_t groups);
+// Each group's mean of one number per realization.
+std::vector<double> group_means(const std::vector<double>& values, std::size_t groups);
+
+// The spectrum of Z, K_bar, T_eff and Z_bar from recorded stationary realizations, each
+// `segment_length * segments` samples long.
+StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Realization>& runs,
+                                        std::size_t segment_length, std::size_t groups = 0);
+
 // `segments` Hann segments of `segment_length` samples per realization.
 StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& start, int realizations,
                                          double decorrelation, std::size_t segment_length, int segments,
@@ -29,6 +46,16 @@ struct ResponseMeasurement {
     int realizations = 0;                  // per sign
     double events = 0.0;
 };
+
+// The scene of the +dg (sign > 0) or -dg steps at t = 0 of the record, with its own streams.
+Scene stepped_scene(const Scene& scene, double relative_step, double sign);
+
+// chi(omega; g) from recorded step realizations of both signs (see measure_response); with
+// scaling = false, chi(omega; g, g + dg) of Eq. (chideltag) itself, without the scaling relation.
+ResponseMeasurement reduce_response(const Scene& scene, double relative_step, const std::vector<Realization>& plus,
+                                    const std::vector<Realization>& minus, double integration_time,
+                                    const analysis::FrequencyGrid& grid, double stationary_height,
+                                    std::size_t groups = 0, bool scaling = true);
 
 // Linear response from steps g -> g (1 +- relative_step) at t = 0 of the record, through the
 // scaling relation (Eq. chi-scaled); the +dg and -dg estimates are averaged, which cancels the

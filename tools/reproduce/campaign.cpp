@@ -1,0 +1,286 @@
+#include "campaign.hpp"
+
+#include "checkpoint.hpp"
+#include "errors.hpp"
+#include "fdr_measurement.hpp"
+#include "realization_file.hpp"
+#include "simulation.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+
+namespace gfdr::reproduce {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Far from every realization index: the master trajectory's wall streams.
+constexpr std::uint64_t master_realization = 1'000'000'000'000ULL;
+// Seed offset of the small-step ensembles: streams distinct from the dg/g = relative_step ones.
+constexpr std::uint64_t small_step_seed_offset = 7919;
+
+std::string state_path(const std::string& out, const std::string& scene, int group) {
+    return scene_folder(out, scene) + "/state_" + std::to_string(group) + ".ckpt";
+}
+std::string base_path(const std::string& out, const std::string& scene) {
+    return scene_folder(out, scene) + "/base.json";
+}
+
+// Paper, Fig. 2: K ~ 1.04 Lambda^-1.48 (K = T0 = 1 at Lambda = 0): only a first guess of c/g;
+// the stationary state's own K replaces it.
+double guessed_time_scale(const Scene& scene) {
+    const double lambda = lambda_of(scene.restitution, scene.particles / scene.width);
+    const double kinetic = lambda > 0.0 ? std::min(1.0, 1.04 * std::pow(lambda, -1.48)) : 1.0;
+    return std::sqrt(2.0 * kinetic) / scene.gravity;
+}
+
+struct Window {
+    double kinetic = 0, kinetic_error = 0, height = 0, height_error = 0;
+};
+
+// Means of K and Z over `length`, with errors from `blocks` block means (sampled 16 per block).
+Window measure_window(Engine& engine, double length, int blocks) {
+    std::vector<double> k_blocks, z_blocks;
+    const double block = length / blocks;
+    for (int b = 0; b < blocks; ++b) {
+        double k = 0, z = 0;
+        const double t0 = engine.time();
+        for (int s = 1; s <= 16; ++s) {
+            engine.advance_to(t0 + block * s / 16.0);
+            const SystemSample sample = engine.sample();
+            k += sample.K / 16.0;
+            z += sample.Z / 16.0;
+        }
+        k_blocks.push_back(k);
+        z_blocks.push_back(z);
+    }
+    const auto k = verify::mean_error(k_blocks), z = verify::mean_error(z_blocks);
+    return {k.mean, k.error, z.mean, z.error};
+}
+
+void write_json(const std::string& path, const nlohmann::json& json) { write_file_atomically(path, json.dump(1) + "\n"); }
+
+// Equilibrate, check stationarity, lay out the branch states. Writes base.json last.
+double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const CampaignOptions& options) {
+    std::filesystem::create_directories(scene_folder(options.out, needs.name));
+    Scene master = campaign_scene(needs, sizes, options.seed);
+    master.realization = master_realization;
+    Engine engine(master);
+    double time_scale = guessed_time_scale(master);
+    engine.advance_to(sizes.equilibration * time_scale);
+    // Two adjacent windows must agree in K and Z within 3 combined block errors; otherwise the
+    // second becomes the first and the trajectory is extended (at most 20 times).
+    constexpr int blocks = 8, max_attempts = 20;
+    Window first = measure_window(engine, sizes.check_window * time_scale, blocks), second;
+    BaseState base;
+    for (base.check_attempts = 1; base.check_attempts <= max_attempts; ++base.check_attempts) {
+        second = measure_window(engine, sizes.check_window * time_scale, blocks);
+        time_scale = std::sqrt(2.0 * second.kinetic) / master.gravity;
+        base.kinetic_drift_z = (second.kinetic - first.kinetic) / std::hypot(first.kinetic_error, second.kinetic_error);
+        base.height_drift_z = (second.height - first.height) / std::hypot(first.height_error, second.height_error);
+        if (std::fabs(base.kinetic_drift_z) < 3.0 && std::fabs(base.height_drift_z) < 3.0) {
+            base.stationary = true;
+            break;
+        }
+        first = second;
+    }
+    base.check_attempts = std::min(base.check_attempts, max_attempts);
+    base.time_scale = time_scale;
+    base.kinetic = second.kinetic;
+    base.height = second.height;
+    const std::string toml = scene_to_toml(master);
+    for (int group = 0; group < sizes.groups; ++group) {
+        if (group > 0) engine.advance_to(engine.time() + sizes.ladder_spacing * time_scale);
+        Checkpoint checkpoint;
+        checkpoint.scene_toml = toml;
+        checkpoint.state = engine.state();
+        write_file_atomically(state_path(options.out, needs.name, group), serialize_checkpoint(checkpoint));
+    }
+    base.master_time = engine.time();
+    base.events = static_cast<double>(engine.counts().events);
+    write_json(base_path(options.out, needs.name),
+               {{"scene", needs.name}, {"restitution", needs.restitution}, {"gravity", needs.gravity},
+                {"particles", sizes.particles}, {"width", sizes.width}, {"time_scale", base.time_scale},
+                {"kinetic", base.kinetic}, {"height", base.height}, {"kinetic_drift_z", base.kinetic_drift_z},
+                {"height_drift_z", base.height_drift_z}, {"check_attempts", base.check_attempts},
+                {"stationary", base.stationary}, {"master_time", base.master_time}, {"events", base.events},
+                {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
+                                  " c/g agree in K and Z within 3 combined errors of 8 block means"}});
+    return base.events;
+}
+
+struct Task {
+    const SceneNeeds* needs;
+    std::string kind;
+    int index;
+};
+
+class Progress {
+  public:
+    Progress(bool quiet, std::string stage, std::size_t total)
+        : quiet_(quiet), stage_(std::move(stage)), total_(total), start_(Clock::now()) {}
+    void done(double events) {
+        std::lock_guard lock(mutex_);
+        ++done_;
+        events_ += events;
+        const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+        if (quiet_ || (elapsed - last_ < 2.0 && done_ < total_)) return;
+        last_ = elapsed;
+        const double eta = elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
+        std::fprintf(stderr, "[reproduce] %s: %zu / %zu tasks, %.3g events/s, ETA %.0f s\n", stage_.c_str(), done_,
+                     total_, events_ / std::max(elapsed, 1e-9), eta);
+    }
+    double events() const { return events_; }
+
+  private:
+    bool quiet_;
+    std::string stage_;
+    std::size_t total_, done_ = 0;
+    double events_ = 0, last_ = -1e9;
+    Clock::time_point start_;
+    std::mutex mutex_;
+};
+
+// Runs `run(task)` for this rank's share of `tasks` on `threads` OpenMP threads.
+template <class T, class Run>
+void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Progress& progress, Run run) {
+    std::vector<const T*> mine;
+    for (std::size_t k = 0; k < tasks.size(); ++k)
+        if (static_cast<int>(k % static_cast<std::size_t>(options.ranks)) == options.rank) mine.push_back(&tasks[k]);
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(options.threads)
+    for (std::size_t k = 0; k < mine.size(); ++k) {
+        try {
+            progress.done(run(*mine[k]));
+        } catch (...) {
+            std::lock_guard lock(failure_mutex);
+            if (!failure) failure = std::current_exception();
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+}
+
+} // namespace
+
+std::string scene_folder(const std::string& out, const std::string& scene) { return out + "/scenes/" + scene; }
+
+std::string realization_path(const std::string& out, const std::string& scene, const std::string& kind, int index) {
+    return scene_folder(out, scene) + "/" + kind + "_" + std::to_string(index) + ".bin";
+}
+
+BaseState read_base_state(const std::string& out, const std::string& scene) {
+    std::ifstream in(base_path(out, scene));
+    if (!in) throw ConfigError(base_path(out, scene) + ": missing (the campaign has not reached this scene)");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    BaseState b;
+    b.time_scale = j.at("time_scale");
+    b.kinetic = j.at("kinetic");
+    b.height = j.at("height");
+    b.kinetic_drift_z = j.at("kinetic_drift_z");
+    b.height_drift_z = j.at("height_drift_z");
+    b.check_attempts = j.at("check_attempts");
+    b.stationary = j.at("stationary");
+    b.master_time = j.at("master_time");
+    b.events = j.at("events");
+    return b;
+}
+
+Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed,
+                        const std::string& kind, double time_scale) {
+    Scene scene = campaign_scene(needs, sizes, seed);
+    scene.sample_interval = time_scale / sizes.samples_per_time_scale;
+    if (kind == "stationary") return scene;
+    const bool small = kind.starts_with("small_");
+    if (small) scene.seed += small_step_seed_offset;
+    const double sign = kind.ends_with("plus") ? 1.0 : -1.0;
+    return verify::stepped_scene(scene, small ? sizes.small_step : sizes.relative_step, sign);
+}
+
+CampaignTotals run_campaign(const CampaignOptions& options) {
+    const auto start = Clock::now();
+    const ScaleSizes sizes = sizes_for(options.scale);
+    const std::vector<SceneNeeds> needs = campaign_needs(options.scale, options.figures);
+    CampaignTotals totals;
+
+    std::vector<const SceneNeeds*> bases;
+    for (const SceneNeeds& n : needs) {
+        if (std::filesystem::exists(base_path(options.out, n.name)))
+            ++totals.tasks_skipped;
+        else
+            bases.push_back(&n);
+    }
+    // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
+    options.barrier();
+    Progress base_progress(options.quiet, "stationary states", bases.size());
+    run_share(bases, options, base_progress,
+              [&](const SceneNeeds* n) { return run_base_task(*n, sizes, options); });
+    options.barrier();
+
+    std::vector<Task> tasks;
+    for (const SceneNeeds& n : needs) {
+        auto add = [&](const std::string& kind, int count) {
+            for (int i = 0; i < count; ++i) {
+                const std::string path = realization_path(options.out, n.name, kind, i);
+                bool present = false;
+                try {
+                    present = read_realization(path).has_value();
+                } catch (const ConfigError&) {
+                    present = false; // a damaged file is run again
+                }
+                if (present)
+                    ++totals.tasks_skipped;
+                else
+                    tasks.push_back({&n, kind, i});
+            }
+        };
+        add("stationary", n.stationary);
+        add("plus", n.steps);
+        add("minus", n.steps);
+        add("small_plus", n.small_steps);
+        add("small_minus", n.small_steps);
+    }
+    // Branch states are read once per scene and group, by whichever thread needs one first.
+    std::map<std::pair<std::string, int>, EngineState> states;
+    std::mutex states_mutex;
+    auto branch_state = [&](const std::string& scene, int group) -> const EngineState& {
+        std::lock_guard lock(states_mutex);
+        auto key = std::make_pair(scene, group);
+        auto it = states.find(key);
+        if (it == states.end())
+            it = states.emplace(key, read_checkpoint(state_path(options.out, scene, group)).state).first;
+        return it->second;
+    };
+    options.barrier();
+    Progress progress(options.quiet, "realizations", tasks.size());
+    run_share(tasks, options, progress, [&](const Task& task) {
+        const BaseState base = read_base_state(options.out, task.needs->name);
+        verify::EnsemblePlan plan;
+        plan.scene = realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
+        plan.decorrelation = sizes.decorrelation * base.time_scale;
+        const bool stationary = task.kind == "stationary";
+        const double samples = stationary ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
+                                          : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
+        plan.record = plan.scene.sample_interval * samples;
+        plan.record_profile = stationary && task.needs->profile;
+        plan.record_snapshot = plan.record_profile && task.index == 0;
+        const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
+        const verify::Realization r = verify::run_realization(plan, state, task.index);
+        write_realization(realization_path(options.out, task.needs->name, task.kind, task.index), r);
+        return static_cast<double>(r.counts_end.events);
+    });
+    options.barrier();
+    totals.tasks_run = static_cast<int>(bases.size() + tasks.size());
+    totals.events = base_progress.events() + progress.events();
+    totals.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return totals;
+}
+
+} // namespace gfdr::reproduce

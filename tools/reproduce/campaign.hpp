@@ -1,0 +1,60 @@
+// Running a campaign: per scene one task reaches the stationary state (checked: no drift of
+// K and Z between two windows beyond their block errors) and lays out the branch states along
+// one master trajectory, `ladder_spacing` c/g apart; then every realization is one task that
+// branches from branch state (index % groups). Each task writes one file, atomically, whose
+// contents depend only on (scene, seed, index): tasks are spread over MPI ranks (index % ranks)
+// and OpenMP threads in any order, files already present are skipped, so a killed campaign
+// resumes without losing or repeating a realization and gives the same bytes at any thread or
+// rank count.
+#pragma once
+
+#include "plan.hpp"
+
+#include "ensemble.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace gfdr::reproduce {
+
+struct CampaignOptions {
+    CampaignScale scale = CampaignScale::preview;
+    std::vector<int> figures;  // empty: all
+    std::string out;           // campaign folder
+    int threads = 1;
+    std::uint64_t seed = 1;
+    bool quiet = false;
+    int rank = 0, ranks = 1;
+    std::function<void()> barrier = [] {}; // waits for every rank
+};
+
+// What the stationarity task found, read back by the realizations and the reductions.
+struct BaseState {
+    double time_scale = 0.0;   // c/g from K over the second check window
+    double kinetic = 0.0, height = 0.0;
+    double kinetic_drift_z = 0.0, height_drift_z = 0.0; // window difference / its error
+    int check_attempts = 0;
+    bool stationary = false;
+    double master_time = 0.0;  // simulated time of the master trajectory
+    double events = 0.0;
+};
+
+std::string scene_folder(const std::string& out, const std::string& scene);
+std::string realization_path(const std::string& out, const std::string& scene, const std::string& kind, int index);
+BaseState read_base_state(const std::string& out, const std::string& scene);
+
+// The kinds of realization files: "stationary", "plus", "minus", "small_plus", "small_minus".
+// The scene of a realization kind with its sample interval set from the base state.
+Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed,
+                        const std::string& kind, double time_scale);
+
+struct CampaignTotals {
+    double events = 0.0, wall_seconds = 0.0;
+    int tasks_run = 0, tasks_skipped = 0;
+};
+
+// Runs (or resumes) every task of the campaign on this rank; returns after all ranks finished.
+CampaignTotals run_campaign(const CampaignOptions& options);
+
+} // namespace gfdr::reproduce

@@ -1,0 +1,33 @@
+// The reductions: each figure's data as JSON (panels of series, plotted by plot_figures.py)
+// and each quantitative claim of the paper next to ours with its error. Pure functions of the
+// campaign's files: the same files give the same bytes.
+#pragma once
+
+#include "campaign.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace gfdr::reproduce {
+
+struct Claim {
+    int figure = 0;
+    std::string claim;    // what the paper says
+    std::string paper;    // the paper's value
+    double ours = 0.0, error = 0.0;
+    bool agree = false;
+    std::string criterion; // how agreement was decided
+};
+
+struct FigureOutput {
+    int figure = 0;
+    nlohmann::json data;
+    std::vector<Claim> claims;
+};
+
+// Figures 1..11 (empty: all) from the campaign in options.out.
+std::vector<FigureOutput> reduce_figures(const CampaignOptions& options);
+
+} // namespace gfdr::reproduce

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Draws figN.png from each figN.json that reproduce wrote (panels of series, see figures.cpp).
+
+Usage: plot_figures.py FIGURES_DIR
+"""
+import json
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def draw_series(ax, s):
+    x, y, err = s["x"], s["y"], s.get("yerr")
+    style = s["style"]
+    if style == "disks":
+        ax.scatter(x, y, s=0.3, color="k", marker=".", linewidths=0)
+        ax.set_aspect("equal", adjustable="datalim")
+    elif style in ("line", "dashed"):
+        ax.plot(x, y, "-" if style == "line" else "--", label=s["label"], lw=1.5)
+    elif err is not None:
+        ax.errorbar(x, y, yerr=err, fmt="o", ms=3, capsize=1.5, label=s["label"], lw=0.8)
+    else:
+        ax.plot(x, y, "o", ms=3, label=s["label"])
+
+
+def draw(path):
+    figure = json.loads(path.read_text())
+    panels = figure["panels"]
+    columns = min(len(panels), 3)
+    rows = (len(panels) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 3.8 * rows), squeeze=False)
+    for ax, p in zip(axes.flat, panels):
+        for s in p["series"]:
+            draw_series(ax, s)
+        ax.set_xscale(p["xscale"])
+        ax.set_yscale(p["yscale"])
+        ax.set_xlabel(p["xlabel"])
+        ax.set_ylabel(p["ylabel"])
+        if p["title"]:
+            ax.set_title(p["title"], fontsize=10)
+        if any(s["style"] != "disks" for s in p["series"]):
+            ax.legend(fontsize=7)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.axis("off")
+    scale = figure.get("scale", "")
+    title = f"Fig. {figure['figure']}: {figure['title']}"
+    if scale != "paper":
+        title += f"  [{scale.upper()} scale]"
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path.with_suffix(".png"), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    folder = pathlib.Path(sys.argv[1])
+    for path in sorted(folder.glob("fig*.json")):
+        draw(path)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,212 @@
+// reproduce: runs the ensembles the paper's figures need (resumable, on OpenMP threads and MPI
+// ranks), then writes figures/figN.json, a PNG per figure and REPORT.md (the paper's claims
+// next to ours). Exit codes: 0 done, 2 bad input, 3 internal error.
+#include "campaign.hpp"
+#include "errors.hpp"
+#include "figures.hpp"
+#include "realization_file.hpp"
+#include "run_info.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#ifdef GFDR_WITH_MPI
+#include <mpi.h>
+#endif
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <fstream>
+#include <sstream>
+
+#ifndef GFDR_SOURCE_DIR
+#error "GFDR_SOURCE_DIR must name the source tree (for plot_figures.py)"
+#endif
+
+namespace gfdr::reproduce {
+namespace {
+
+std::string provenance_json(const CampaignOptions& options) {
+    const ScaleSizes s = sizes_for(options.scale);
+    nlohmann::json j{{"version", version_string()}, {"compiler", compiler_string()}, {"flags", compile_flags()},
+                     {"scale", to_string(options.scale)}, {"seed", options.seed}, {"particles", s.particles},
+                     {"width", s.width}, {"groups", s.groups}, {"stationary_realizations", s.stationary_realizations},
+                     {"step_realizations_per_sign", s.step_realizations}, {"relative_step", s.relative_step},
+                     {"small_step", s.small_step}, {"record_time_scales",
+                     static_cast<double>(s.segment_samples * s.segments) / s.samples_per_time_scale}};
+    return j.dump();
+}
+
+std::string report(const CampaignOptions& options, const std::vector<FigureOutput>& figures) {
+    std::ostringstream md;
+    const ScaleSizes s = sizes_for(options.scale);
+    md << "# Reproduction of Wakou & Isobe: " << to_string(options.scale) << " scale\n\n";
+    if (options.scale == CampaignScale::preview)
+        md << "PREVIEW: N = " << s.particles << ", L = " << s.width
+           << " (the paper's N_z = 50, hence its Lambda for each r, in a narrower column) with small ensembles ("
+           << s.stationary_realizations << " stationary realizations, " << s.step_realizations
+           << " step realizations per sign). Disagreements here may be finite-size or statistical; the paper "
+              "scale decides.\n\n";
+    md << "Seed " << options.seed << ", version " << version_string() << ". Errors are standard errors from the spread over "
+       << s.groups << " independent groups of realizations (each group branches from its own state of one master "
+                      "trajectory, " << s.ladder_spacing << " c/g apart). Agreement: |ours - paper| < 3 errors for "
+                      "numbers; chi^2 p-value > 1e-3 for relations.\n\n";
+    md << "| figure | claim | paper | ours | error | agree | criterion |\n|---|---|---|---|---|---|---|\n";
+    int agree = 0, total = 0;
+    for (const FigureOutput& f : figures)
+        for (const Claim& c : f.claims) {
+            char ours[32], error[32];
+            std::snprintf(ours, sizeof ours, "%.4g", c.ours);
+            std::snprintf(error, sizeof error, "%.2g", c.error);
+            md << "| " << c.figure << " | " << c.claim << " | " << c.paper << " | " << ours << " | "
+               << (c.error > 0 ? error : "") << " | " << (c.agree ? "agree" : "**disagree**") << " | " << c.criterion
+               << " |\n";
+            agree += c.agree;
+            ++total;
+        }
+    md << "\n" << agree << " of " << total << " claims agree.\n\n";
+    md << "Figures: ";
+    for (const FigureOutput& f : figures) md << "[fig" << f.figure << "](fig" << f.figure << ".png) ";
+    md << "\n\nStationarity of each scene (two check windows, drift z-scores of K and Z): see scenes/*/base.json.\n";
+    for (const SceneNeeds& n : campaign_needs(options.scale, options.figures)) {
+        const BaseState b = read_base_state(options.out, n.name);
+        char line[256];
+        std::snprintf(line, sizeof line, "- %s: c/g = %.1f, K = %.4g, Z = %.1f, drift z (K, Z) = (%.2f, %.2f), %s after %d check%s\n",
+                      n.name.c_str(), b.time_scale, b.kinetic, b.height, b.kinetic_drift_z, b.height_drift_z,
+                      b.stationary ? "stationary" : "NOT stationary", b.check_attempts, b.check_attempts > 1 ? "s" : "");
+        md << line;
+    }
+    return md.str();
+}
+
+int run(int argc, char** argv, int rank, int ranks, const std::function<void()>& barrier) {
+    CLI::App app{"Reproduce the figures and claims of Wakou & Isobe"};
+    std::string scale = "preview", out = "reproduce_out";
+    std::vector<int> figures;
+    CampaignOptions options;
+    app.add_option("--scale", scale, "preview (< 30 min on 2 cores), paper, or tiny (seconds, for tests)")
+        ->check(CLI::IsMember({"preview", "paper", "tiny"}));
+    app.add_option("--figure", figures, "figure number 1..11 (repeatable; default all)")->check(CLI::Range(1, 11));
+    app.add_option("--out", out, "campaign folder (resumes what is in it)");
+    app.add_option("--threads", options.threads, "OpenMP threads per process")->check(CLI::Range(1, 1024));
+    app.add_option("--seed", options.seed, "seed of every stream");
+    bool no_plots = false;
+    app.add_flag("--quiet", options.quiet, "no progress on stderr");
+    app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::cerr << "reproduce: " << e.what() << "\n";
+        return 2;
+    }
+    options.scale = scale == "paper"  ? CampaignScale::paper
+                    : scale == "tiny" ? CampaignScale::tiny
+                                      : CampaignScale::preview;
+    options.figures = figures;
+    options.out = out;
+    options.rank = rank;
+    options.ranks = ranks;
+    options.barrier = barrier;
+    std::filesystem::create_directories(out);
+    // A campaign folder belongs to one scale and seed: mixing would silently combine ensembles.
+    const std::string stamp_path = out + "/campaign.json";
+    const nlohmann::json stamp{{"scale", scale}, {"seed", options.seed}};
+    if (std::filesystem::exists(stamp_path)) {
+        std::ifstream in(stamp_path);
+        const auto existing = nlohmann::json::parse(in);
+        if (existing != stamp) {
+            std::cerr << "reproduce: " << stamp_path << " holds a campaign with " << existing.dump()
+                      << "; --scale/--seed must match it (or choose another --out)\n";
+            return 2;
+        }
+    }
+    barrier();
+    if (rank == 0) write_file_atomically(stamp_path, stamp.dump() + "\n");
+    if (!options.quiet && rank == 0) {
+        const auto needs = campaign_needs(options.scale, figures);
+        const ScaleSizes s = sizes_for(options.scale);
+        double time_scales = 0;
+        for (const SceneNeeds& n : needs)
+            time_scales += s.equilibration + 2 * s.check_window + (s.groups - 1) * s.ladder_spacing +
+                           n.stationary * (s.decorrelation + double(s.segment_samples * s.segments) / s.samples_per_time_scale) +
+                           2 * (n.steps + n.small_steps) * (s.decorrelation + s.integration + s.tail);
+        // Measured on the r = 0.99 column: ~0.4 CPU s per c/g at N = 5000 (2e5 events per N_z-disk
+        // column width and c/g); the cost scales with N at fixed N_z.
+        const double cpu_seconds = time_scales * 0.4 * s.particles / 5000.0;
+        std::fprintf(stderr,
+                     "[reproduce] %s scale: %zu scenes, %.3g c/g of simulated time in all, estimated %.2g CPU hours "
+                     "(%.2g h of wall time on %d threads x %d ranks)\n",
+                     scale.c_str(), needs.size(), time_scales, cpu_seconds / 3600,
+                     cpu_seconds / 3600 / (options.threads * ranks), options.threads, ranks);
+    }
+    const CampaignTotals totals = run_campaign(options);
+    if (rank != 0) return 0;
+    const auto outputs = reduce_figures(options);
+    std::filesystem::create_directories(out + "/figures");
+    const std::string provenance = provenance_json(options);
+    nlohmann::json claims = nlohmann::json::array();
+    for (const FigureOutput& f : outputs) {
+        nlohmann::json data = f.data;
+        data["provenance"] = nlohmann::json::parse(provenance);
+        write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json", data.dump(1) + "\n");
+        for (const Claim& c : f.claims)
+            claims.push_back({{"figure", c.figure}, {"claim", c.claim}, {"paper", c.paper}, {"ours", c.ours},
+                              {"error", c.error}, {"agree", c.agree}, {"criterion", c.criterion}});
+    }
+    write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
+    write_file_atomically(out + "/figures/REPORT.md", report(options, outputs));
+    // Timings apart from the results, which must not depend on them.
+    write_file_atomically(out + "/timings.json",
+                          nlohmann::json{{"wall_seconds", totals.wall_seconds}, {"events_this_run", totals.events},
+                                         {"tasks_run", totals.tasks_run}, {"tasks_skipped", totals.tasks_skipped},
+                                         {"threads", options.threads}, {"ranks", ranks},
+                                         {"events_per_second", totals.events / std::max(totals.wall_seconds, 1e-9)}}
+                                  .dump(1) + "\n");
+    if (!no_plots) {
+        const std::string command = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
+                                    "/tools/reproduce/plot_figures.py '" + out + "/figures'";
+        if (std::system(command.c_str()) != 0) {
+            std::cerr << "reproduce: plotting failed (" << command << ")\n";
+            return 3;
+        }
+    }
+    if (!options.quiet)
+        std::fprintf(stderr, "[reproduce] done: %.3g events in %.0f s (%d tasks run, %d found done); %s/figures/REPORT.md\n",
+                     totals.events, totals.wall_seconds, totals.tasks_run, totals.tasks_skipped, out.c_str());
+    return 0;
+}
+
+} // namespace
+} // namespace gfdr::reproduce
+
+int main(int argc, char** argv) {
+    int rank = 0, ranks = 1;
+#ifdef GFDR_WITH_MPI
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    const auto barrier = [] { MPI_Barrier(MPI_COMM_WORLD); };
+#else
+    const auto barrier = [] {};
+#endif
+    int status = 3;
+    try {
+        status = gfdr::reproduce::run(argc, argv, rank, ranks, barrier);
+    } catch (const gfdr::ConfigError& error) {
+        std::cerr << "reproduce: " << error.what() << "\n";
+        status = 2;
+    } catch (const std::exception& error) {
+        std::cerr << "reproduce: internal error: " << error.what() << "\n";
+        status = 3;
+    }
+#ifdef GFDR_WITH_MPI
+    if (status != 0 && ranks > 1) MPI_Abort(MPI_COMM_WORLD, status);
+    MPI_Finalize();
+#endif
+    return status;
+}
