@@ -12,6 +12,7 @@
 #include "calendar_queue.hpp"
 #include "engine.hpp"
 #include "event_queue.hpp"
+#include "recorded_workload.hpp"
 #include "scene.hpp"
 
 #include <benchmark/benchmark.h>
@@ -33,51 +34,12 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-// The engine's queue operations, recovered from outside (its queue is private): the engine is
-// stepped one event at a time (advance_to the earliest pending time of its raw state); after
-// each step every disk whose pending time changed gives one update, the popped disk first.
-// The same recorder is in reference_engine/tests/queue_test.cpp (see there for clock shifts,
-// which a run of this length does not reach).
-struct Recording {
-    std::vector<double> initial; // pending times at the start
-    struct Update {
-        std::uint32_t disk;
-        double time;
-    };
-    std::vector<Update> updates;
-    std::vector<std::size_t> step_begin; // first update of each step; one top() per step
-    std::vector<double> increments;      // new time minus the clock, for every update
-};
+using Recording = gfdr::test::RecordedWorkload; // reference_engine/tests/recorded_workload.hpp
 
 Recording record(const gfdr::Scene& scene, double warmup, std::size_t steps) {
     gfdr::Engine engine(scene);
     engine.advance_to(warmup);
-    gfdr::EngineState state = engine.state();
-    Recording r;
-    for (const gfdr::Event& e : state.event) r.initial.push_back(e.time);
-    std::vector<double> pending = r.initial;
-    for (std::size_t step = 0; step < steps; ++step) {
-        const auto next = static_cast<std::uint32_t>(
-            std::min_element(pending.begin(), pending.end()) - pending.begin());
-        double target = state.time_offset + pending[next];
-        while (target - state.time_offset < pending[next])
-            target = std::nextafter(target, infinity);
-        engine.advance_to(target);
-        const gfdr::EngineState after = engine.state();
-        if (after.time_offset != state.time_offset) break; // a clock shift: stop here
-        r.step_begin.push_back(r.updates.size());
-        auto emit = [&](std::uint32_t i) {
-            if (after.event[i].time == pending[i]) return;
-            r.updates.push_back({i, after.event[i].time});
-            r.increments.push_back(after.event[i].time - after.now);
-        };
-        emit(next);
-        for (std::uint32_t i = 0; i < pending.size(); ++i)
-            if (i != next) emit(i);
-        for (std::uint32_t i = 0; i < pending.size(); ++i) pending[i] = after.event[i].time;
-        state = after;
-    }
-    return r;
+    return gfdr::test::record_workload(engine, infinity, steps);
 }
 
 // 200 time units from the random start (as bench_events' warm-up), then 10^4 events: about
