@@ -1,31 +1,76 @@
-// bench_events: events per second of the reference engine on the paper's systems and on
-// closed elastic boxes. Each benchmark loads its scene, warms up (excluded from timing), then
-// each iteration advances the simulated clock by a fixed interval.
+// bench_events: events per second of the reference engine on
+//  - the paper's systems (N = 5000, L = 100) started from their stationary states
+//    (benchmarks/stationary/*.tsv, written by make_stationary);
+//  - closed elastic boxes (g = 0, N = 5000) at area fractions 0.05, 0.2, 0.5, 0.7;
+//  - square closed boxes at area fraction 0.5 and 0.2 with N = 1e3 .. 1e6 (cost per event
+//    against N: cache effects);
+//  - the cell-size variants (numerics.cell_size = 1, 1.5, 2) and the heap queue.
+// Each benchmark builds its engine, warms up (excluded from timing), then each iteration
+// advances the simulated clock by a fixed interval.
 //   bench_events --benchmark_format=json --benchmark_repetitions=5
 #include "engine.hpp"
 #include "scene.hpp"
 
 #include <benchmark/benchmark.h>
 
-#include <map>
-#include <memory>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #ifndef GFDR_SCENE_DIR
 #error "GFDR_SCENE_DIR must name reference_engine/scenes"
+#endif
+#ifndef GFDR_STATIONARY_DIR
+#error "GFDR_STATIONARY_DIR must name benchmarks/stationary"
 #endif
 
 namespace {
 
 struct Case {
-    const char* scene;
-    double warmup;   // simulated time before timing starts
-    double interval; // simulated time per iteration
+    std::string name;
+    std::string scene_toml; // file in GFDR_SCENE_DIR, or TOML text when `generated`
+    bool generated = false;
+    std::string stationary; // file in GFDR_STATIONARY_DIR: start from these disks
+    double warmup = 0.0;    // simulated time before timing starts
+    double interval = 1.0;  // simulated time per iteration
+    double cell_size = 1.0;
+    gfdr::QueueKind queue = gfdr::QueueKind::calendar;
 };
 
+// x z vx vz per line after '#' comment lines (make_stationary's format).
+gfdr::Engine engine_from_stationary(const gfdr::Scene& scene, const std::string& path,
+                                    gfdr::EngineOptions options) {
+    std::ifstream file(path);
+    if (!file) throw std::runtime_error("cannot read " + path);
+    std::vector<double> x, z, vx, vz;
+    std::string line;
+    while (std::getline(file, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream fields(line);
+        double a, b, c, d;
+        if (!(fields >> a >> b >> c >> d)) throw std::runtime_error("bad line in " + path);
+        x.push_back(a);
+        z.push_back(b);
+        vx.push_back(c);
+        vz.push_back(d);
+    }
+    return gfdr::Engine::from_positions(scene, x, z, vx, vz, options);
+}
+
 void run_case(benchmark::State& state, const Case& c) {
-    const gfdr::Scene scene = gfdr::load_scene(std::string(GFDR_SCENE_DIR) + "/" + c.scene);
-    gfdr::Engine engine(scene);
+    gfdr::Scene scene = c.generated
+                            ? gfdr::parse_scene(c.scene_toml, "<" + c.name + ">")
+                            : gfdr::load_scene(std::string(GFDR_SCENE_DIR) + "/" + c.scene_toml);
+    scene.cell_size = c.cell_size;
+    const gfdr::EngineOptions options{false, c.queue};
+    gfdr::Engine engine =
+        c.stationary.empty()
+            ? gfdr::Engine(scene, options)
+            : engine_from_stationary(scene, std::string(GFDR_STATIONARY_DIR) + "/" + c.stationary,
+                                     options);
     engine.advance_to(c.warmup);
     const gfdr::EventCounts before = engine.counts();
     for (auto _ : state) engine.advance_to(engine.time() + c.interval);
@@ -36,24 +81,64 @@ void run_case(benchmark::State& state, const Case& c) {
     state.counters["events_per_second"] = Counter(events, Counter::kIsRate);
     state.counters["collisions_per_second"] = Counter(collisions, Counter::kIsRate);
     state.counters["ns_per_event"] = Counter(events * 1e-9, Counter::kIsRate | Counter::kInvert);
+    state.counters["events_per_collision"] = Counter(events / collisions);
     state.counters["cell_crossings_per_collision"] =
         Counter(static_cast<double>(after.cell_crossings - before.cell_crossings) / collisions);
     state.counters["bytes_per_disk"] =
         Counter(static_cast<double>(engine.memory_bytes()) / scene.particles);
 }
 
-const Case cases[] = {
-    {"paper_r1_g1e-2.toml", 200.0, 2.0},
-    {"paper_r0.99_g1e-3.toml", 200.0, 2.0},
-    {"box_phi0.05.toml", 20.0, 2.0},
-    {"box_phi0.2.toml", 20.0, 1.0},
-    {"box_phi0.5.toml", 20.0, 0.2},
-    {"box_phi0.7.toml", 20.0, 0.05},
-};
+// A square closed elastic box of n disks at area fraction phi.
+std::string square_box(long n, double phi) {
+    const double side = std::sqrt(static_cast<double>(n) * M_PI / 4.0 / phi);
+    std::ostringstream toml;
+    toml.precision(17);
+    toml << "[system]\nparticles = " << n << "\nwidth = " << side
+         << "\ngravity = 0.0\nbottom_wall = \"elastic\"\ntop_wall_height = " << side
+         << "\n[run]\nduration = 1.0\nseed = 1\n";
+    return toml.str();
+}
+
+std::string number(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+std::vector<Case> all_cases() {
+    std::vector<Case> cases;
+    for (const double cell : {1.0, 1.5, 2.0}) {
+        const std::string suffix = "/cell:" + number(cell);
+        // 20 time units after the start from the stationary state: any transient of the
+        // restart (fresh wall streams, events predicted afresh) is gone.
+        cases.push_back({"paper_r1_g1e-2" + suffix, "paper_r1_g1e-2.toml", false,
+                         "paper_r1_g1e-2.tsv", 20.0, 2.0, cell});
+        cases.push_back({"paper_r0.99_g1e-3" + suffix, "paper_r0.99_g1e-3.toml", false,
+                         "paper_r0.99_g1e-3.tsv", 20.0, 0.5, cell});
+        for (const auto& [phi, interval] : std::vector<std::pair<const char*, double>>{
+                 {"0.05", 2.0}, {"0.2", 1.0}, {"0.5", 0.2}, {"0.7", 0.05}})
+            cases.push_back({std::string("box_phi") + phi + suffix,
+                             std::string("box_phi") + phi + ".toml", false, "", 20.0, interval,
+                             cell});
+    }
+    cases.push_back({"box_phi0.5/cell:1/queue:heap", "box_phi0.5.toml", false, "", 20.0, 0.2, 1.0,
+                     gfdr::QueueKind::heap});
+    cases.push_back({"paper_r0.99_g1e-3/cell:1/queue:heap", "paper_r0.99_g1e-3.toml", false,
+                     "paper_r0.99_g1e-3.tsv", 20.0, 0.5, 1.0, gfdr::QueueKind::heap});
+    // N scan: ~3e5 events per iteration whatever N (about 6 N events per time unit at 0.5,
+    // 4 N at 0.2); a short warm-up (2 time units, ~20 collisions per disk at 0.5) because a
+    // million disks cost ~1 s per time unit.
+    for (const double phi : {0.5, 0.2})
+        for (const long n : {1000L, 10000L, 100000L, 1000000L})
+            cases.push_back({"box_square_phi" + number(phi) + "/N:" + std::to_string(n),
+                             square_box(n, phi), true, "", phi > 0.3 ? 2.0 : 4.0,
+                             (phi > 0.3 ? 5.0e4 : 7.5e4) / static_cast<double>(n), 1.0});
+    return cases;
+}
 
 const bool registered = [] {
-    for (const Case& c : cases)
-        benchmark::RegisterBenchmark(c.scene, [c](benchmark::State& s) { run_case(s, c); })
+    for (const Case& c : all_cases())
+        benchmark::RegisterBenchmark(c.name.c_str(), [c](benchmark::State& s) { run_case(s, c); })
             ->Unit(benchmark::kMillisecond)
             ->MinTime(0.5);
     return true;

@@ -34,8 +34,9 @@ std::vector<LoggedEvent> log_first_collisions(const Scene& scene, bool oracle, i
 
 // The fast engine and the oracle agree event by event (kind, disks, time to 1e-9) for the
 // first five collisions per disk; beyond that, chaos amplifies roundoff differences.
-void expect_same_events(const char* toml, double time_limit) {
-    const Scene scene = test::scene_from(toml);
+void expect_same_events(const char* toml, double time_limit, double cell_size = 1.0) {
+    Scene scene = test::scene_from(toml);
+    scene.cell_size = cell_size;
     const auto fast = log_first_collisions(scene, false, 5, time_limit);
     const auto oracle = log_first_collisions(scene, true, 5, time_limit);
     // Compare up to the point where the fast log shows five collisions for every disk.
@@ -48,9 +49,9 @@ void expect_same_events(const char* toml, double time_limit) {
         ASSERT_EQ(a.kind, b.kind) << "event " << compared << " at t = " << a.time;
         ASSERT_EQ(a.first, b.first) << "event " << compared << " at t = " << a.time;
         ASSERT_EQ(a.second, b.second) << "event " << compared << " at t = " << a.time;
-        ASSERT_NEAR(a.time, b.time, 1e-9) << "event " << compared << " of " << fast.size()
-                                            << ", min collisions per disk so far "
-                                            << *std::min_element(per_disk.begin(), per_disk.end());
+        ASSERT_NEAR(a.time, b.time, 1e-9)
+            << "event " << compared << " of " << fast.size() << ", min collisions per disk so far "
+            << *std::min_element(per_disk.begin(), per_disk.end());
         if (a.kind == EventKind::pair) {
             ++per_disk[a.first];
             ++per_disk[a.second];
@@ -61,11 +62,37 @@ void expect_same_events(const char* toml, double time_limit) {
     EXPECT_GT(compared, static_cast<std::size_t>(5 * scene.particles / 2));
 }
 
-TEST(Oracle, DenseColumn) { expect_same_events(test::dense_column, 50.0); }
-TEST(Oracle, DiluteColumn) { expect_same_events(test::dilute_column, 2000.0); }
-TEST(Oracle, InelasticColumn) { expect_same_events(test::inelastic_column, 60.0); }
-TEST(Oracle, GravityStep) { expect_same_events(test::gravity_step_column, 60.0); }
-TEST(Oracle, ClosedBox) { expect_same_events(test::closed_box, 100.0); }
+TEST(Oracle, DenseColumn) {
+    expect_same_events(test::dense_column, 50.0);
+}
+TEST(Oracle, DiluteColumn) {
+    expect_same_events(test::dilute_column, 2000.0);
+}
+TEST(Oracle, InelasticColumn) {
+    expect_same_events(test::inelastic_column, 60.0);
+}
+TEST(Oracle, GravityStep) {
+    expect_same_events(test::gravity_step_column, 60.0);
+}
+TEST(Oracle, ClosedBox) {
+    expect_same_events(test::closed_box, 100.0);
+}
+// The cell-size variants of numerics.cell_size that bench_events measures (1 is the default).
+TEST(Oracle, DenseColumnCells1p5) {
+    expect_same_events(test::dense_column, 50.0, 1.5);
+}
+TEST(Oracle, DiluteColumnCells2) {
+    expect_same_events(test::dilute_column, 2000.0, 2.0);
+}
+TEST(Oracle, InelasticColumnCells2) {
+    expect_same_events(test::inelastic_column, 60.0, 2.0);
+}
+TEST(Oracle, ClosedBoxCells1p5) {
+    expect_same_events(test::closed_box, 100.0, 1.5);
+}
+TEST(Oracle, ClosedBoxCells2) {
+    expect_same_events(test::closed_box, 100.0, 2.0);
+}
 
 TEST(Oracle, ComparisonHasPower) {
     // The same comparison between the engine and a run with a different seed fails at once.
@@ -137,8 +164,12 @@ void expect_no_overlap(const char* toml, std::uint64_t events) {
     ::testing::Test::RecordProperty("worst_gap", std::to_string(worst));
 }
 
-TEST(NoOverlap, DenseColumnTenMillionEvents) { expect_no_overlap(test::dense_column, 10'000'000); }
-TEST(NoOverlap, InelasticColumnTenMillionEvents) { expect_no_overlap(test::inelastic_column, 10'000'000); }
+TEST(NoOverlap, DenseColumnTenMillionEvents) {
+    expect_no_overlap(test::dense_column, 10'000'000);
+}
+TEST(NoOverlap, InelasticColumnTenMillionEvents) {
+    expect_no_overlap(test::inelastic_column, 10'000'000);
+}
 
 double total_energy(const Engine& engine) {
     double e = 0.0;
@@ -190,7 +221,8 @@ void expect_balances(const char* toml, double duration) {
     const double momentum_change = n * (end.Vz - start.Vz);
     const double impulses = b.bottom_wall_momentum + b.top_wall_momentum + engine.gravity_impulse();
     const double scale = b.bottom_wall_momentum; // the sum's magnitude sets its roundoff
-    EXPECT_NEAR(momentum_change, impulses, 1e-12 * scale * std::sqrt(double(engine.counts().events)))
+    EXPECT_NEAR(momentum_change, impulses,
+                1e-12 * scale * std::sqrt(double(engine.counts().events)))
         << "momentum " << momentum_change << " vs " << impulses;
     if (!test::scene_from(toml).gravity_step) {
         const double energy_change = total_energy(engine) - e0;
@@ -201,9 +233,15 @@ void expect_balances(const char* toml, double duration) {
     EXPECT_GT(engine.counts().bottom_wall_collisions, 100u);
 }
 
-TEST(Bookkeeping, MomentumAndEnergyInelasticColumn) { expect_balances(test::inelastic_column, 60.0); }
-TEST(Bookkeeping, MomentumWithGravityStep) { expect_balances(test::gravity_step_column, 60.0); }
-TEST(Bookkeeping, MomentumAndEnergyDenseColumn) { expect_balances(test::dense_column, 50.0); }
+TEST(Bookkeeping, MomentumAndEnergyInelasticColumn) {
+    expect_balances(test::inelastic_column, 60.0);
+}
+TEST(Bookkeeping, MomentumWithGravityStep) {
+    expect_balances(test::gravity_step_column, 60.0);
+}
+TEST(Bookkeeping, MomentumAndEnergyDenseColumn) {
+    expect_balances(test::dense_column, 50.0);
+}
 
 TEST(TotalMomentumX, ExactlyZeroInitiallyAndConservedToRoundoff) {
     Engine engine(test::scene_from(test::inelastic_column));
@@ -325,8 +363,8 @@ TEST(EdgeCases, DiskLaunchedFarAboveTheColumnFallsBack) {
     scene.bottom_wall = BottomWall::elastic;
     scene.gravity = 1.0;
     const double height = 1e6;
-    Engine engine = Engine::from_positions(scene, {1.0, 5.0, 9.0}, {height, 0.5, 0.5}, {0.0, 0.0, 0.0},
-                                           {0.0, 1.0, 2.0});
+    Engine engine = Engine::from_positions(scene, {1.0, 5.0, 9.0}, {height, 0.5, 0.5},
+                                           {0.0, 0.0, 0.0}, {0.0, 1.0, 2.0});
     std::vector<LoggedEvent> log;
     engine.log_events_to(&log);
     const double fall = std::sqrt(2.0 * (height - 0.5) / scene.gravity);
@@ -364,8 +402,8 @@ TEST(EdgeCases, ExactlySimultaneousCollisionsHaveADefinedOutcome) {
     Scene scene = test::scene_from(test::closed_box);
     scene.particles = 3;
     auto run = [&] {
-        Engine engine = Engine::from_positions(scene, {5.0, 8.0, 11.0}, {5.0, 5.0, 5.0}, {1.0, 0.0, -1.0},
-                                               {0.0, 0.0, 0.0});
+        Engine engine = Engine::from_positions(scene, {5.0, 8.0, 11.0}, {5.0, 5.0, 5.0},
+                                               {1.0, 0.0, -1.0}, {0.0, 0.0, 0.0});
         engine.advance_to(10.0);
         return engine;
     };
