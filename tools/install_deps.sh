@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git clang clang-format clang-tidy libclang-rt-14-dev
   libeigen3-dev libfftw3-dev libgsl-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev librandom123-dev
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -9,3 +9,9 @@ if(MPI_CXX_FOUND)
   target_link_libraries(reproduce PRIVATE MPI::MPI_CXX)
   target_compile_definitions(reproduce PRIVATE GFDR_WITH_MPI)
 endif()
+
+find_program(GFDR_MPIRUN NAMES mpirun)
+add_test(NAME reproduce_campaign_identity
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/campaign_identity_test.sh $<TARGET_FILE:reproduce>
+          $<$<BOOL:${MPI_CXX_FOUND}>:${GFDR_MPIRUN}>)
+set_tests_properties(reproduce_campaign_identity PROPERTIES LABELS reproduce TIMEOUT 900)

@@ -39,18 +39,20 @@ ScaleSizes sizes_for(CampaignScale scale) {
         s.step_realizations = 12;
         s.small_step_realizations = 6;
     } else {
-        // The same N_z = 50 (hence the same Lambda for each r) in a 5x narrower column, with
-        // small ensembles: every figure and claim in under 30 minutes on 2 cores.
-        s.particles = 1000;
-        s.width = 20.0;
-        s.groups = 12;
-        s.ladder_spacing = 60.0;
+        // The same N_z = 50 (hence the same Lambda for each r) in a 10x narrower column, with
+        // small ensembles and 32 c/g records: every figure and claim in about 30 minutes on
+        // 2 cores.
+        s.particles = 500;
+        s.width = 10.0;
+        s.groups = 8;
+        s.ladder_spacing = 50.0;
         s.equilibration = 200.0;
         s.check_window = 50.0;
+        s.segment_samples = 512;
         s.segments = 1;
-        s.decorrelation = 10.0;
+        s.decorrelation = 5.0;
         s.stationary_realizations = 24;
-        s.light_realizations = 12;
+        s.light_realizations = 8;
         s.step_realizations = 24;
         s.small_step_realizations = 24;
     }

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# A tiny campaign (Fig. 10's scene) gives the same bytes with 1 thread, 2 threads and 2 MPI
+# ranks, and when killed (SIGKILL, at a random moment of its realizations) and resumed.
+# Usage: campaign_identity_test.sh REPRODUCE [MPIRUN]
+set -euo pipefail
+reproduce=$1
+mpirun=${2:-}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+args=(--scale tiny --figure 10 --no-plots --quiet)
+
+# Everything but the timings (which are apart, in timings.json) must be identical.
+same() {
+  diff -r "$1/figures" "$2/figures" >/dev/null || { echo "figures differ: $1 $2" >&2; diff -r "$1/figures" "$2/figures" | head -5 >&2; exit 1; }
+  for f in "$1"/scenes/*/*.bin; do
+    cmp -s "$f" "$2/${f#"$1"/}" || { echo "realization file differs: ${f#"$1"/}" >&2; exit 1; }
+  done
+}
+
+"$reproduce" "${args[@]}" --threads 1 --out "$work/one"
+"$reproduce" "${args[@]}" --threads 2 --out "$work/two"
+same "$work/one" "$work/two"
+echo "1 thread = 2 threads"
+
+if [ -n "$mpirun" ]; then
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+    "$mpirun" -np 2 --oversubscribe "$reproduce" "${args[@]}" --threads 1 --out "$work/mpi"
+  same "$work/one" "$work/mpi"
+  echo "1 thread = mpirun -np 2"
+fi
+
+# Kill once some realizations exist (but not all), then resume.
+"$reproduce" "${args[@]}" --threads 2 --out "$work/killed" &
+pid=$!
+target=$((3 + RANDOM % 6))
+while [ "$(find "$work/killed/scenes" -name 'stationary_*.bin' 2>/dev/null | wc -l)" -lt "$target" ]; do
+  kill -0 "$pid" 2>/dev/null || { echo "the campaign finished before it could be killed" >&2; exit 1; }
+  sleep 0.05
+done
+kill -KILL "$pid"
+wait "$pid" 2>/dev/null || true
+[ ! -f "$work/killed/figures/claims.json" ] || { echo "killed campaign had already finished" >&2; exit 1; }
+echo "killed after $(find "$work/killed/scenes" -name '*.bin' | wc -l) realization files"
+"$reproduce" "${args[@]}" --threads 2 --out "$work/killed"
+same "$work/one" "$work/killed"
+echo "killed and resumed = uninterrupted"
