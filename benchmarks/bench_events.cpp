@@ -88,13 +88,14 @@ void run_case(benchmark::State& state, const Case& c) {
         Counter(static_cast<double>(engine.memory_bytes()) / scene.particles);
 }
 
-// A square closed elastic box of n disks at area fraction phi.
-std::string square_box(long n, double phi) {
-    const double side = std::sqrt(static_cast<double>(n) * M_PI / 4.0 / phi);
+// A closed elastic box of n disks at area fraction phi, `width` wide (0: square).
+std::string closed_box(long n, double phi, double width = 0.0) {
+    const double area = static_cast<double>(n) * M_PI / 4.0 / phi;
+    if (width == 0.0) width = std::sqrt(area);
     std::ostringstream toml;
     toml.precision(17);
-    toml << "[system]\nparticles = " << n << "\nwidth = " << side
-         << "\ngravity = 0.0\nbottom_wall = \"elastic\"\ntop_wall_height = " << side
+    toml << "[system]\nparticles = " << n << "\nwidth = " << width
+         << "\ngravity = 0.0\nbottom_wall = \"elastic\"\ntop_wall_height = " << area / width
          << "\n[run]\nduration = 1.0\nseed = 1\n";
     return toml.str();
 }
@@ -121,6 +122,10 @@ std::vector<Case> all_cases() {
                              std::string("box_phi") + phi + ".toml", false, "", 20.0, interval,
                              cell});
     }
+    // The closed box at the mean density of the paper's r = 0.99 column in its stationary
+    // state: the area fraction of the 1-sigma layer each disk is in, averaged over the disks,
+    // 0.340 (README). Issue 5: the column may be at most 1.5x slower per collision than this.
+    cases.push_back({"box_phi0.34/cell:1", closed_box(5000, 0.34, 100.0), true, "", 20.0, 0.3});
     cases.push_back({"box_phi0.5/cell:1/queue:heap", "box_phi0.5.toml", false, "", 20.0, 0.2, 1.0,
                      gfdr::QueueKind::heap});
     cases.push_back({"paper_r0.99_g1e-3/cell:1/queue:heap", "paper_r0.99_g1e-3.toml", false,
@@ -131,7 +136,7 @@ std::vector<Case> all_cases() {
     for (const double phi : {0.5, 0.2})
         for (const long n : {1000L, 10000L, 100000L, 1000000L})
             cases.push_back({"box_square_phi" + number(phi) + "/N:" + std::to_string(n),
-                             square_box(n, phi), true, "", phi > 0.3 ? 2.0 : 4.0,
+                             closed_box(n, phi), true, "", phi > 0.3 ? 2.0 : 4.0,
                              (phi > 0.3 ? 5.0e4 : 7.5e4) / static_cast<double>(n), 1.0});
     return cases;
 }

@@ -407,20 +407,15 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
         // The periodic image, chosen where the disks are now (neighbours: |dx| < width/2).
         const double raw_now = disk_[j].x + disk_[j].vx * (now_ - tj) - xi_now;
         const double image = nearest_image(raw_now);
-        double dx, dz, dvz, reference;
-        if (tj >= ti) { // both at tj
-            const double back = tj - ti;
-            reference = tj;
-            dx = disk_[j].x - (xi + vxi * back) - image;
-            dz = disk_[j].z - height_after(zi, vzi, gravity_, back);
-            dvz = disk_[j].vz - vertical_velocity_after(vzi, gravity_, back);
-        } else { // both at ti
-            const double back = ti - tj;
-            reference = ti;
-            dx = disk_[j].x + disk_[j].vx * back - xi - image;
-            dz = height_at(j, back) - zi;
-            dvz = vertical_velocity_after(disk_[j].vz, gravity_, back) - vzi;
-        }
+        // Both disks at the later of their local times. One of the two shifts is exactly 0,
+        // and x + v * 0, z + 0 * (...) and vz - g * 0 are exact: the same numbers as moving
+        // only the earlier disk, without a branch that mispredicts half the time.
+        const double reference = std::max(ti, tj);
+        const double back_i = reference - ti, back_j = reference - tj;
+        const double dx = (disk_[j].x + disk_[j].vx * back_j) - (xi + vxi * back_i) - image;
+        const double dz = height_at(j, back_j) - height_after(zi, vzi, gravity_, back_i);
+        const double dvz = vertical_velocity_after(disk_[j].vz, gravity_, back_j) -
+                           vertical_velocity_after(vzi, gravity_, back_i);
         const double tau = pair_contact_time(dx, dz, disk_[j].vx - vxi, dvz, sigma_);
         if (tau == never) return;
         const double t = std::max(now_, reference + tau);

@@ -1,0 +1,173 @@
+#!/usr/bin/python3
+"""Charts and Markdown tables for benchmarks/README.md from the JSON the programs write.
+
+  /usr/bin/python3 benchmarks/plot_benchmarks.py \
+      --events benchmarks/results/bench_events.json \
+      --accuracy benchmarks/results/speed_accuracy.json --out benchmarks/results
+
+bench_events.json: Google Benchmark JSON with repetitions (median, min and max are taken over
+the repetitions). Writes cost_per_event_vs_N.png and speed_accuracy.png, prints the tables.
+"""
+import argparse
+import json
+import os
+import re
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load_events(path):
+    """{benchmark name: {counter: [values over repetitions]}} from the iteration entries."""
+    runs = defaultdict(lambda: defaultdict(list))
+    with open(path) as f:
+        data = json.load(f)
+    for b in data["benchmarks"]:
+        if b.get("run_type") != "iteration":
+            continue
+        name = re.sub(r"/min_time:[0-9.]+$", "", b["run_name"])
+        for key in ("events_per_second", "collisions_per_second", "ns_per_event",
+                    "events_per_collision", "cell_crossings_per_collision", "bytes_per_disk"):
+            if key in b:
+                runs[name][key].append(b[key])
+    return runs, data.get("context", {})
+
+
+def events_table(runs):
+    lines = ["| benchmark | ns/event (median, min-max) | events/s | collisions/s | "
+             "events/collision | cell crossings/collision | bytes/disk |",
+             "|---|---|---|---|---|---|---|"]
+    for name, c in runs.items():
+        ns = np.array(c["ns_per_event"])
+        lines.append(
+            f"| {name} | {np.median(ns):.0f} ({ns.min():.0f}-{ns.max():.0f}) | "
+            f"{np.median(c['events_per_second']) / 1e6:.2f} M | "
+            f"{np.median(c['collisions_per_second']) / 1e6:.2f} M | "
+            f"{np.median(c['events_per_collision']):.2f} | "
+            f"{np.median(c['cell_crossings_per_collision']):.2f} | "
+            f"{np.median(c['bytes_per_disk']):.0f} |")
+    return "\n".join(lines)
+
+
+def plot_n_scan(runs, out):
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for phi in ("0.5", "0.2"):
+        points = []
+        for name, c in runs.items():
+            m = re.match(rf"box_square_phi{phi}/N:(\d+)$", name)
+            if m:
+                ns = np.array(c["ns_per_event"])
+                points.append((int(m.group(1)), np.median(ns), ns.min(), ns.max()))
+        if not points:
+            continue
+        points.sort()
+        n, med, lo, hi = map(np.array, zip(*points))
+        ax.errorbar(n, med, yerr=[med - lo, hi - med], marker="o", capsize=3,
+                    label=f"closed box, area fraction {phi}")
+    ax.set_xscale("log")
+    ax.set_xlabel("N (disks)")
+    ax.set_ylabel("ns per event (median; bars: min-max)")
+    ax.set_title("Cost per event against N (g = 0, elastic, cell size 1)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "cost_per_event_vs_N.png"), dpi=120)
+
+
+def accuracy_tables_and_plot(acc, out):
+    lines = []
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    quantities = [("t_eff_error", "SE of T_eff [T0]"), ("k_bar_error", "SE of K-bar [T0]"),
+                  ("t_fdr_error", "SE of T_FDR (FDR band fit) [T0]")]
+    for case, marker in (("r1_equilibrium", "o"), ("r0.99", "s")):
+        c = acc[case]
+        lines.append(f"\n**{case}** (N = {c['scene']['particles']}, L = {c['scene']['width']}, "
+                     f"g = {c['scene']['gravity']}, r = {c['scene']['restitution']}; response for "
+                     f"T_FDR: dg/g = {c['reference_response']['relative_step']}, "
+                     f"{c['reference_response']['realizations_per_sign']} realizations per sign, "
+                     f"{c['reference_response']['cpu_seconds']:.0f} CPU s)\n")
+        lines.append("| sweep | realizations | record [tau] | CPU s | T_eff | SE T_eff | K-bar | "
+                     "SE K-bar | T_FDR | SE T_FDR |")
+        lines.append("|---|---|---|---|---|---|---|---|---|---|")
+        for sweep, style in (("by_realizations", "-"), ("by_record_length", "--")):
+            pts = sorted(c[sweep], key=lambda p: p["cpu_seconds"])
+            for p in pts:
+                lines.append(
+                    f"| {sweep.replace('by_', '')} | {p['realizations']} | "
+                    f"{p['record_length']:.0f} | {p['cpu_seconds']:.1f} | {p['t_eff']:.4f} | "
+                    f"{p['t_eff_error']:.4f} | {p['k_bar']:.4f} | {p['k_bar_error']:.5f} | "
+                    f"{p['fdr']['t_fdr']:.3f} | {p['fdr']['t_fdr_error']:.3f} |")
+            cpu = np.array([p["cpu_seconds"] for p in pts])
+            for ax, (key, label) in zip(axes.flat, quantities):
+                values = [p["fdr"][key] if key == "t_fdr_error" else p[key] for p in pts]
+                ax.loglog(cpu, values, style, marker=marker,
+                          label=f"{case}, {sweep.replace('by_', 'more ').replace('_', ' ')}")
+                ax.set_xlabel("CPU seconds (stationary runs)")
+                ax.set_ylabel(label)
+        if "response_by_step" in c:
+            lines.append("\nResponse at equal cost (dg/g against the error of the linear-response "
+                         "estimate; T_FDR from the 128-realization spectrum):\n")
+            lines.append("| dg/g | realizations/sign | CPU s | chi'' statistical (rel. to peak) | "
+                         "first-order term (rel.) | remainder dg/g x it (rel.) | T_FDR | SE T_FDR |")
+            lines.append("|---|---|---|---|---|---|---|---|")
+            steps = c["response_by_step"]
+            for p in steps:
+                lines.append(
+                    f"| {p['relative_step']} | {p['realizations_per_sign']} | "
+                    f"{p['cpu_seconds']:.0f} | {p['chi2_statistical_relative']:.3f} | "
+                    f"{p['chi2_first_order_relative']:.3f} | {p['chi2_remainder_relative']:.4f} | "
+                    f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} |")
+            ax = axes.flat[3]
+            dg = np.array([p["relative_step"] for p in steps])
+            ax.loglog(dg, [p["chi2_statistical_relative"] for p in steps], "-o",
+                      label="chi'' statistical error (rel. to peak)")
+            ax.loglog(dg, [p["chi2_remainder_relative"] for p in steps], "-s",
+                      label="finite-dg remainder (rel.)")
+            ax.loglog(dg, [abs(p["t_fdr"] - 1.0) for p in steps], ":^",
+                      label="|T_FDR - T0| (exact: 1)")
+            ax.loglog(dg, [p["t_fdr_error"] for p in steps], "--v", label="SE of T_FDR")
+            ax.set_xlabel("dg/g (equal cost: %d realizations per sign)"
+                          % steps[0]["realizations_per_sign"])
+            ax.set_ylabel("error")
+            ax.set_title("r = 1 response: step size at equal cost")
+            ax.legend(fontsize=7)
+            lines.append("\nResponse, more realizations at dg/g = 0.2:\n")
+            lines.append("| realizations/sign | CPU s | T_FDR | SE T_FDR |")
+            lines.append("|---|---|---|---|")
+            for p in c["response_by_realizations"]:
+                lines.append(f"| {p['realizations_per_sign']} | {p['cpu_seconds']:.0f} | "
+                             f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} |")
+    for ax in list(axes.flat)[:3]:
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    axes.flat[3].grid(True, which="both", alpha=0.3)
+    fig.suptitle("Speed against accuracy (quick-scale columns N = 200; CPU seconds, all threads)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "speed_accuracy.png"), dpi=110)
+    lines.append(f"\nTotal: {acc['total_cpu_seconds']:.0f} CPU s.")
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--events")
+    parser.add_argument("--accuracy")
+    parser.add_argument("--out", default=".")
+    args = parser.parse_args()
+    if args.events:
+        runs, context = load_events(args.events)
+        print(f"Machine: {context.get('num_cpus')} CPUs at {context.get('mhz_per_cpu')} MHz, "
+              f"{context.get('date')}\n")
+        print(events_table(runs))
+        plot_n_scan(runs, args.out)
+    if args.accuracy:
+        with open(args.accuracy) as f:
+            print(accuracy_tables_and_plot(json.load(f), args.out))
+
+
+if __name__ == "__main__":
+    main()
