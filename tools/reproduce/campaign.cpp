@@ -4,6 +4,7 @@
 #include "errors.hpp"
 #include "fdr_measurement.hpp"
 #include "realization_file.hpp"
+#include "observers.hpp"
 #include "simulation.hpp"
 
 #include <nlohmann/json.hpp>
@@ -67,53 +68,106 @@ Window measure_window(Engine& engine, double length, int blocks) {
 
 void write_json(const std::string& path, const nlohmann::json& json) { write_file_atomically(path, json.dump(1) + "\n"); }
 
-// Equilibrate, check stationarity, lay out the branch states. Writes base.json last.
+std::string check_path(const std::string& out, const std::string& scene) {
+    return scene_folder(out, scene) + "/check.json";
+}
+
+// The master trajectory from `engine` for `duration`, sampled every `interval`: one rung.
+verify::Realization record_rung(Engine& engine, double duration, double interval, double profile_bin_width,
+                                double width) {
+    verify::Realization rung;
+    rung.counts_start = engine.counts();
+    rung.record_start = engine.time();
+    ProfileAccumulator profile(profile_bin_width, width);
+    const auto steps = static_cast<long>(duration / interval + 0.5);
+    for (long k = 1; k <= steps; ++k) {
+        engine.advance_to(rung.record_start + static_cast<double>(k) * interval);
+        rung.samples.push_back(engine.sample());
+        profile.record(engine);
+    }
+    rung.profile = profile.rows();
+    engine.for_each_disk([&](double x, double z, double, double) {
+        rung.snapshot_x.push_back(x);
+        rung.snapshot_z.push_back(z);
+    });
+    rung.record_end = engine.time();
+    rung.counts_end = engine.counts();
+    return rung;
+}
+
+void write_checkpoint(const std::string& path, const Scene& scene, const Engine& engine) {
+    Checkpoint checkpoint;
+    checkpoint.scene_toml = scene_to_toml(scene);
+    checkpoint.state = engine.state();
+    write_file_atomically(path, serialize_checkpoint(checkpoint));
+}
+
+// Equilibrate and check stationarity (check.json, state_0), then lay out the branch states
+// rung by rung (rung_j.bin, state_j): each rung restarts from the state file before it, so a
+// killed task resumes at its last whole rung with the same bytes. Writes base.json last.
 double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const CampaignOptions& options) {
     std::filesystem::create_directories(scene_folder(options.out, needs.name));
     Scene master = campaign_scene(needs, sizes, options.seed);
     master.realization = master_realization;
-    Engine engine(master);
-    double time_scale = guessed_time_scale(master);
-    engine.advance_to(sizes.equilibration * time_scale);
-    // Two adjacent windows must agree in K and Z within 3 combined block errors; otherwise the
-    // second becomes the first and the trajectory is extended (at most 20 times).
-    constexpr int blocks = 8, max_attempts = 20;
-    Window first = measure_window(engine, sizes.check_window * time_scale, blocks), second;
-    BaseState base;
-    for (base.check_attempts = 1; base.check_attempts <= max_attempts; ++base.check_attempts) {
-        second = measure_window(engine, sizes.check_window * time_scale, blocks);
-        time_scale = std::sqrt(2.0 * second.kinetic) / master.gravity;
-        base.kinetic_drift_z = (second.kinetic - first.kinetic) / std::hypot(first.kinetic_error, second.kinetic_error);
-        base.height_drift_z = (second.height - first.height) / std::hypot(first.height_error, second.height_error);
-        if (std::fabs(base.kinetic_drift_z) < 3.0 && std::fabs(base.height_drift_z) < 3.0) {
-            base.stationary = true;
-            break;
+    double events = 0.0;
+    if (!std::filesystem::exists(check_path(options.out, needs.name))) {
+        Engine engine(master);
+        double time_scale = guessed_time_scale(master);
+        engine.advance_to(sizes.equilibration * time_scale);
+        // Two adjacent windows must agree in K and Z within 3 combined block errors; otherwise
+        // the second becomes the first and the trajectory is extended (at most 20 times).
+        constexpr int blocks = 8, max_attempts = 20;
+        Window first = measure_window(engine, sizes.check_window * time_scale, blocks), second;
+        BaseState base;
+        for (base.check_attempts = 1; base.check_attempts <= max_attempts; ++base.check_attempts) {
+            second = measure_window(engine, sizes.check_window * time_scale, blocks);
+            time_scale = std::sqrt(2.0 * second.kinetic) / master.gravity;
+            base.kinetic_drift_z =
+                (second.kinetic - first.kinetic) / std::hypot(first.kinetic_error, second.kinetic_error);
+            base.height_drift_z = (second.height - first.height) / std::hypot(first.height_error, second.height_error);
+            if (std::fabs(base.kinetic_drift_z) < 3.0 && std::fabs(base.height_drift_z) < 3.0) {
+                base.stationary = true;
+                break;
+            }
+            first = second;
         }
-        first = second;
+        write_checkpoint(state_path(options.out, needs.name, 0), master, engine);
+        events += static_cast<double>(engine.counts().events);
+        write_json(check_path(options.out, needs.name),
+                   {{"time_scale", time_scale}, {"kinetic", second.kinetic}, {"height", second.height},
+                    {"kinetic_drift_z", base.kinetic_drift_z}, {"height_drift_z", base.height_drift_z},
+                    {"check_attempts", std::min(base.check_attempts, max_attempts)}, {"stationary", base.stationary},
+                    {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
+                                      " c/g agree in K and Z within 3 combined errors of 8 block means"}});
     }
-    base.check_attempts = std::min(base.check_attempts, max_attempts);
-    base.time_scale = time_scale;
-    base.kinetic = second.kinetic;
-    base.height = second.height;
-    const std::string toml = scene_to_toml(master);
-    for (int group = 0; group < sizes.groups; ++group) {
-        if (group > 0) engine.advance_to(engine.time() + sizes.ladder_spacing * time_scale);
-        Checkpoint checkpoint;
-        checkpoint.scene_toml = toml;
-        checkpoint.state = engine.state();
-        write_file_atomically(state_path(options.out, needs.name, group), serialize_checkpoint(checkpoint));
+    std::ifstream in(check_path(options.out, needs.name));
+    nlohmann::json base = nlohmann::json::parse(in);
+    const double time_scale = base.at("time_scale");
+    double master_time = 0.0, master_events = 0.0;
+    for (int group = 1; group < sizes.groups; ++group) {
+        if (std::filesystem::exists(state_path(options.out, needs.name, group))) continue;
+        Engine engine(master, read_checkpoint(state_path(options.out, needs.name, group - 1)).state);
+        const auto rung = record_rung(engine, sizes.ladder_spacing * time_scale,
+                                      time_scale / sizes.samples_per_time_scale, master.profile_bin_width,
+                                      master.width);
+        events += static_cast<double>(rung.counts_end.events - rung.counts_start.events);
+        write_realization(realization_path(options.out, needs.name, "rung", group), rung);
+        write_checkpoint(state_path(options.out, needs.name, group), master, engine);
     }
-    base.master_time = engine.time();
-    base.events = static_cast<double>(engine.counts().events);
-    write_json(base_path(options.out, needs.name),
-               {{"scene", needs.name}, {"restitution", needs.restitution}, {"gravity", needs.gravity},
-                {"particles", sizes.particles}, {"width", sizes.width}, {"time_scale", base.time_scale},
-                {"kinetic", base.kinetic}, {"height", base.height}, {"kinetic_drift_z", base.kinetic_drift_z},
-                {"height_drift_z", base.height_drift_z}, {"check_attempts", base.check_attempts},
-                {"stationary", base.stationary}, {"master_time", base.master_time}, {"events", base.events},
-                {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
-                                  " c/g agree in K and Z within 3 combined errors of 8 block means"}});
-    return base.events;
+    {
+        const Engine last(master, read_checkpoint(state_path(options.out, needs.name, sizes.groups - 1)).state);
+        master_time = last.time();
+        master_events = static_cast<double>(last.counts().events);
+    }
+    base["scene"] = needs.name;
+    base["restitution"] = needs.restitution;
+    base["gravity"] = needs.gravity;
+    base["particles"] = sizes.particles;
+    base["width"] = sizes.width;
+    base["master_time"] = master_time;
+    base["events"] = master_events;
+    write_json(base_path(options.out, needs.name), base);
+    return events;
 }
 
 struct Task {
@@ -269,8 +323,6 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         const double samples = stationary ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
                                           : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
         plan.record = plan.scene.sample_interval * samples;
-        plan.record_profile = stationary && task.needs->profile;
-        plan.record_snapshot = plan.record_profile && task.index == 0;
         const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
         const verify::Realization r = verify::run_realization(plan, state, task.index);
         write_realization(realization_path(options.out, task.needs->name, task.kind, task.index), r);

@@ -30,10 +30,13 @@ struct SceneData {
     SceneNeeds needs;
     BaseState base;
     Scene scene; // stationary scene with the campaign's sample interval
-    std::map<std::string, std::vector<Realization>> runs;
+    std::map<std::string, std::vector<Realization>> runs; // by kind, "rung" for the master's
+    // Long-time averages over the rungs of the master trajectory (blocks of ladder_spacing c/g).
+    MeanError block_kinetic, block_com_kinetic, block_height;
+    // From the stationary realizations (if the figures need them).
     verify::StationaryMeasurement stationary;
-    double c = 0.0;             // thermal velocity
-    MeanError com_kinetic;      // K_COMz = T_eff / 2
+    double c = 0.0;        // thermal velocity
+    MeanError com_kinetic; // K_COMz = T_eff / 2
 };
 
 class Campaign {
@@ -61,14 +64,38 @@ class Campaign {
                 list.push_back(std::move(*run));
             }
         };
+        auto& rungs = d.runs["rung"];
+        for (int j = 1; j < sizes_.groups; ++j) {
+            auto rung = read_realization(realization_path(options_.out, name, "rung", j));
+            if (!rung) throw ConfigError(realization_path(options_.out, name, "rung", j) + ": missing");
+            rungs.push_back(std::move(*rung));
+        }
+        std::vector<double> k, kc, z;
+        for (const Realization& rung : rungs) {
+            double sk = 0, sv = 0, sz = 0;
+            for (const SystemSample& sample : rung.samples) {
+                sk += sample.K;
+                sv += sample.Vz * sample.Vz;
+                sz += sample.Z;
+            }
+            const double n = static_cast<double>(rung.samples.size());
+            k.push_back(sk / n);
+            kc.push_back(0.5 * d.scene.particles * sv / n);
+            z.push_back(sz / n);
+        }
+        d.block_kinetic = verify::mean_error(k);
+        d.block_com_kinetic = verify::mean_error(kc);
+        d.block_height = verify::mean_error(z);
         load("stationary", d.needs.stationary);
         load("plus", d.needs.steps);
         load("minus", d.needs.steps);
         load("small_plus", d.needs.small_steps);
         load("small_minus", d.needs.small_steps);
-        d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"], sizes_.segment_samples, groups());
-        d.c = analysis::thermal_velocity(d.stationary.kinetic.mean);
-        d.com_kinetic = {0.5 * d.stationary.temperature.mean, 0.5 * d.stationary.temperature.error};
+        if (d.needs.stationary > 0) {
+            d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"], sizes_.segment_samples, groups());
+            d.c = analysis::thermal_velocity(d.stationary.kinetic.mean);
+            d.com_kinetic = {0.5 * d.stationary.temperature.mean, 0.5 * d.stationary.temperature.error};
+        }
         return data_.emplace(name, std::move(d)).first->second;
     }
     std::size_t groups() const { return static_cast<std::size_t>(sizes_.groups); }
@@ -175,15 +202,15 @@ FigureOutput figure1(Campaign& campaign) {
     json panels = json::array();
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.scene(r, 1e-3);
-        const Realization& first = d.runs["stationary"].front();
+        const Realization& last = d.runs["rung"].back();
         panels.push_back(panel("snapshot, " + label_r(r), "x [sigma]", "z [sigma]",
-                               json::array({series("disks", "disks", first.snapshot_x, first.snapshot_z)})));
+                               json::array({series("disks", "disks", last.snapshot_x, last.snapshot_z)})));
     }
     json profiles = json::array();
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.scene(r, 1e-3);
         std::vector<double> z, phi;
-        const auto& runs = d.runs["stationary"];
+        const auto& runs = d.runs["rung"];
         for (std::size_t b = 0; b < runs.front().profile.size(); ++b) {
             double sum = 0;
             for (const Realization& run : runs) sum += b < run.profile.size() ? run.profile[b].area_fraction : 0.0;
@@ -214,10 +241,10 @@ FigureOutput figure2(Campaign& campaign) {
     for (double r : paper_restitutions()) {
         SceneData& d = campaign.scene(r, 1e-3);
         lambda.push_back(lambda_of(r, campaign.monolayers()));
-        k.push_back(d.stationary.kinetic.mean);
-        ke.push_back(d.stationary.kinetic.error);
-        kc.push_back(d.com_kinetic.mean);
-        kce.push_back(d.com_kinetic.error);
+        k.push_back(d.block_kinetic.mean);
+        ke.push_back(d.block_kinetic.error);
+        kc.push_back(d.block_com_kinetic.mean);
+        kce.push_back(d.block_com_kinetic.error);
         log_l.push_back(std::log(lambda.back()));
         log_k.push_back(std::log(k.back()));
         log_e.push_back(ke.back() / k.back());
@@ -257,9 +284,9 @@ FigureOutput figure3(Campaign& campaign) {
     std::vector<double> k, z, ze, kfit, zfit, zfit_err;
     for (double r : fdr_restitutions()) {
         SceneData& d = campaign.scene(r, 1e-3);
-        k.push_back(d.stationary.kinetic.mean);
-        z.push_back(d.stationary.height.mean);
-        ze.push_back(std::hypot(d.stationary.height.error, d.stationary.kinetic.error / 1e-3));
+        k.push_back(d.block_kinetic.mean);
+        z.push_back(d.block_height.mean);
+        ze.push_back(std::hypot(d.block_height.error, d.block_kinetic.error / 1e-3));
         if (k.back() > 0.1) {
             kfit.push_back(k.back());
             zfit.push_back(z.back());
@@ -291,8 +318,8 @@ FigureOutput figure4(Campaign& campaign) {
     for (double gravity : fig4_gravities()) {
         SceneData& d = campaign.scene(fig4_restitution, gravity);
         g.push_back(gravity);
-        k.push_back(d.stationary.kinetic.mean);
-        ke.push_back(d.stationary.kinetic.error);
+        k.push_back(d.block_kinetic.mean);
+        ke.push_back(d.block_kinetic.error);
         log_g.push_back(std::log(gravity));
         log_k.push_back(std::log(k.back()));
         log_e.push_back(ke.back() / k.back());

@@ -22,7 +22,6 @@ ScaleSizes sizes_for(CampaignScale scale) {
         s.segments = 2;
         s.decorrelation = 10.0;
         s.stationary_realizations = 400;
-        s.light_realizations = 16;
         s.step_realizations = 400;
         s.small_step_realizations = 400;
     } else if (scale == CampaignScale::tiny) {
@@ -35,7 +34,6 @@ ScaleSizes sizes_for(CampaignScale scale) {
         s.segment_samples = 256;
         s.decorrelation = 2.0;
         s.stationary_realizations = 12;
-        s.light_realizations = 6;
         s.step_realizations = 12;
         s.small_step_realizations = 6;
     } else {
@@ -52,7 +50,6 @@ ScaleSizes sizes_for(CampaignScale scale) {
         s.segments = 1;
         s.decorrelation = 5.0;
         s.stationary_realizations = 24;
-        s.light_realizations = 8;
         s.step_realizations = 24;
         s.small_step_realizations = 24;
     }
@@ -100,30 +97,28 @@ std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<in
         return figures.empty() || std::find(figures.begin(), figures.end(), figure) != figures.end();
     };
     auto at_least = [](int& count, int wanted) { count = std::max(count, wanted); };
+    // Figs. 1-4 need only the master trajectory of their scenes (its rungs).
     if (wants(1))
-        for (double r : {0.999, 0.992}) {
-            need(r, 1e-3).profile = true;
-            at_least(need(r, 1e-3).stationary, s.light_realizations);
-        }
+        for (double r : {0.999, 0.992}) need(r, 1e-3);
     if (wants(2))
-        for (double r : paper_restitutions()) at_least(need(r, 1e-3).stationary, s.light_realizations);
+        for (double r : paper_restitutions()) need(r, 1e-3);
     if (wants(3))
-        for (double r : fdr_restitutions()) at_least(need(r, 1e-3).stationary, s.light_realizations);
+        for (double r : fdr_restitutions()) need(r, 1e-3);
     if (wants(4))
-        for (double g : fig4_gravities()) at_least(need(fig4_restitution, g).stationary, s.light_realizations);
+        for (double g : fig4_gravities()) need(fig4_restitution, g);
     if (wants(5) || wants(6) || wants(11))
         for (double r : fdr_restitutions()) at_least(need(r, 1e-3).stationary, s.stationary_realizations);
     if (wants(7))
         for (double r : {0.999, 0.992}) at_least(need(r, 1e-3).stationary, s.stationary_realizations);
     if (wants(8)) {
         SceneNeeds& n = need(0.992, 1e-3);
-        at_least(n.stationary, s.light_realizations);
+        at_least(n.stationary, s.stationary_realizations);
         at_least(n.steps, s.step_realizations);
         at_least(n.small_steps, s.small_step_realizations);
     }
     if (wants(9) || wants(11))
         for (double r : fdr_restitutions()) {
-            at_least(need(r, 1e-3).stationary, s.light_realizations);
+            at_least(need(r, 1e-3).stationary, s.stationary_realizations);
             at_least(need(r, 1e-3).steps, s.step_realizations);
         }
     if (wants(10)) {

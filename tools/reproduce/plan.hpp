@@ -18,7 +18,9 @@ struct ScaleSizes {
     int particles = 0;
     double width = 0.0;
     int groups = 0;                  // branch states per scene (independent error groups)
-    double ladder_spacing = 0.0;     // c/g between branch states on the master trajectory
+    double ladder_spacing = 0.0;     // c/g between branch states on the master trajectory; the
+                                     // rungs between them are the blocks of the long-time
+                                     // averages (Figs. 1-4)
     // The column fills its Boltzmann-like profile by heat conduction from the wall, on
     // tau_therm ~ N_z c/g (an r = 1, N_z = 10 column reached K = 0.90 T0 after 2 N_z c/g and
     // 0.99 T0 after 14): equilibrate 4 N_z c/g, then check with windows of N_z c/g.
@@ -29,7 +31,6 @@ struct ScaleSizes {
     int segments = 1;                // spectrum segments per stationary realization
     double decorrelation = 0.0;      // c/g after branching, before recording
     int stationary_realizations = 0; // for spectra (Figs. 5-7, 10, 11)
-    int light_realizations = 0;      // for long-time averages only (Figs. 2-4)
     int step_realizations = 0;       // per sign, dg/g = relative_step (Figs. 8-11)
     double relative_step = 0.1;
     int small_step_realizations = 0; // per sign, dg/g = small_step (Fig. 8)
@@ -46,7 +47,6 @@ struct SceneNeeds {
     int stationary = 0;   // realizations (a prefix of the scene's stationary ensemble)
     int steps = 0;        // per sign at relative_step
     int small_steps = 0;  // per sign at small_step
-    bool profile = false; // area-fraction profile and snapshot (Fig. 1)
 };
 
 // The scenes and ensemble sizes the chosen figures (1..11; empty: all) need.

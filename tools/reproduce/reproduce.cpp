@@ -111,13 +111,17 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     options.rank = rank;
     options.ranks = ranks;
     options.barrier = barrier;
-    std::filesystem::create_directories(out);
+    try {
+        std::filesystem::create_directories(out);
+    } catch (const std::filesystem::filesystem_error& e) {
+        throw ConfigError("--out " + out + ": cannot create the campaign folder (" + e.code().message() + ")");
+    }
     // A campaign folder belongs to one scale and seed: mixing would silently combine ensembles.
     const std::string stamp_path = out + "/campaign.json";
     const nlohmann::json stamp{{"scale", scale}, {"seed", options.seed}};
     if (std::filesystem::exists(stamp_path)) {
         std::ifstream in(stamp_path);
-        const auto existing = nlohmann::json::parse(in);
+        const auto existing = nlohmann::json::parse(in, nullptr, false);
         if (existing != stamp) {
             std::cerr << "reproduce: " << stamp_path << " holds a campaign with " << existing.dump()
                       << "; --scale/--seed must match it (or choose another --out)\n";

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A tiny campaign (Fig. 10's scene) gives the same bytes with 1 thread, 2 threads and 2 MPI
-# ranks, and when killed (SIGKILL, at a random moment of its realizations) and resumed.
+# ranks, and when killed (SIGKILL, at random moments of its master trajectory and of its
+# realizations) and resumed.
 # Usage: campaign_identity_test.sh REPRODUCE [MPIRUN]
 set -euo pipefail
 reproduce=$1
@@ -12,7 +13,7 @@ args=(--scale tiny --figure 10 --no-plots --quiet)
 # Everything but the timings (which are apart, in timings.json) must be identical.
 same() {
   diff -r "$1/figures" "$2/figures" >/dev/null || { echo "figures differ: $1 $2" >&2; diff -r "$1/figures" "$2/figures" | head -5 >&2; exit 1; }
-  for f in "$1"/scenes/*/*.bin; do
+  for f in "$1"/scenes/*/*.bin "$1"/scenes/*/*.ckpt; do
     cmp -s "$f" "$2/${f#"$1"/}" || { echo "realization file differs: ${f#"$1"/}" >&2; exit 1; }
   done
 }
@@ -29,18 +30,23 @@ if [ -n "$mpirun" ]; then
   echo "1 thread = mpirun -np 2"
 fi
 
-# Kill once some realizations exist (but not all), then resume.
-"$reproduce" "${args[@]}" --threads 2 --out "$work/killed" &
-pid=$!
-target=$((3 + RANDOM % 6))
-while [ "$(find "$work/killed/scenes" -name 'stationary_*.bin' 2>/dev/null | wc -l)" -lt "$target" ]; do
-  kill -0 "$pid" 2>/dev/null || { echo "the campaign finished before it could be killed" >&2; exit 1; }
-  sleep 0.05
-done
-kill -KILL "$pid"
-wait "$pid" 2>/dev/null || true
-[ ! -f "$work/killed/figures/claims.json" ] || { echo "killed campaign had already finished" >&2; exit 1; }
-echo "killed after $(find "$work/killed/scenes" -name '*.bin' | wc -l) realization files"
+# Killed twice: inside the master trajectory (after its second rung, before base.json) and
+# among the realizations, each at a random moment; resumed each time.
+kill_when() { # kill_when PATTERN COUNT: run the campaign, SIGKILL it once COUNT files match
+  "$reproduce" "${args[@]}" --threads 2 --out "$work/killed" &
+  local pid=$! 
+  while [ "$(find "$work/killed/scenes" -name "$1" 2>/dev/null | wc -l)" -lt "$2" ]; do
+    kill -0 "$pid" 2>/dev/null || { echo "the campaign ended before $2 files $1 existed" >&2; exit 1; }
+    sleep 0.02
+  done
+  kill -KILL "$pid"
+  wait "$pid" 2>/dev/null || true
+  [ ! -f "$work/killed/figures/claims.json" ] || { echo "killed campaign had already finished" >&2; exit 1; }
+  echo "killed with $(find "$work/killed/scenes" -name '*.bin' | wc -l) files"
+}
+kill_when 'rung_2.bin' 1
+[ ! -f "$work/killed/scenes/r1_g0.01/base.json" ] || echo "note: the master trajectory ended before the kill"
+kill_when 'stationary_*.bin' $((3 + RANDOM % 6))
 "$reproduce" "${args[@]}" --threads 2 --out "$work/killed"
 same "$work/one" "$work/killed"
-echo "killed and resumed = uninterrupted"
+echo "killed twice and resumed = uninterrupted"
