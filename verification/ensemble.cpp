@@ -44,8 +44,10 @@ Realization run_realization(const EnsemblePlan& plan, const EngineState& start, 
         if (plan.record_profile) profile.record(engine);
         if (bins > 0)
             engine.for_each_disk([&](double, double, double vx, double vz) {
-                if (const long b = bin_of(vx); b >= 0) r.vx_histogram[static_cast<std::size_t>(b)] += 1;
-                if (const long b = bin_of(vz); b >= 0) r.vz_histogram[static_cast<std::size_t>(b)] += 1;
+                if (const long b = bin_of(vx); b >= 0)
+                    r.vx_histogram[static_cast<std::size_t>(b)] += 1;
+                if (const long b = bin_of(vz); b >= 0)
+                    r.vz_histogram[static_cast<std::size_t>(b)] += 1;
             });
     }
     r.record_end = engine.time();

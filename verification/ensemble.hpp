@@ -26,15 +26,15 @@ struct Realization {
 };
 
 struct EnsemblePlan {
-    Scene scene;               // realization index is set per realization
+    Scene scene; // realization index is set per realization
     int realizations = 2;
     double decorrelation = 0.0; // simulated time after branching, before recording
     double record = 0.0;        // recorded time (samples at scene.sample_interval)
     bool record_profile = false;
-    int velocity_bins = 0;             // 0: no velocity histograms
-    double velocity_bin_width = 0.25;  // in (k_B T0 / m)^(1/2)
+    int velocity_bins = 0;            // 0: no velocity histograms
+    double velocity_bin_width = 0.25; // in (k_B T0 / m)^(1/2)
     int threads = 1;
-    bool record_snapshot = false;      // keep the disk positions at the end of the record
+    bool record_snapshot = false; // keep the disk positions at the end of the record
 };
 
 // Runs the base scene from its random initial state for `time` and returns the final raw

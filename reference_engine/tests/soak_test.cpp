@@ -47,9 +47,11 @@ TEST(Soak, PaperR099BillionEvents) {
         worst_gap = std::min(worst_gap, engine.min_gap_neighbours());
         ASSERT_GT(worst_gap, -1e-10) << "overlap at t = " << engine.time();
         const SystemSample s = engine.sample();
-        ASSERT_TRUE(std::isfinite(s.Z) && std::isfinite(s.Vz) && std::isfinite(s.K)) << "NaN at t = " << s.time;
+        ASSERT_TRUE(std::isfinite(s.Z) && std::isfinite(s.Vz) && std::isfinite(s.K))
+            << "NaN at t = " << s.time;
         const Bookkeeping& b = engine.books();
-        const double impulses = b.bottom_wall_momentum + b.top_wall_momentum + engine.gravity_impulse();
+        const double impulses =
+            b.bottom_wall_momentum + b.top_wall_momentum + engine.gravity_impulse();
         // Roundoff of sums of ~1e8 wall kicks: each add rounds at ulp(total) ~ 1e-16 total, a
         // random walk over the adds gives ~1e-12 total; 1e-9 total bounds it.
         ASSERT_NEAR(n * (s.Vz - vz0), impulses, 1e-9 * b.bottom_wall_momentum + 1e-9)
@@ -60,18 +62,21 @@ TEST(Soak, PaperR099BillionEvents) {
         const double energy_change = total_energy(engine) - e0;
         const double delivered = b.bottom_wall_energy - b.dissipated_energy;
         const double energy_scale = std::fabs(b.bottom_wall_energy) + b.dissipated_energy + e0;
-        ASSERT_NEAR(energy_change, delivered, 1e-9 * energy_scale) << "energy bookkeeping at t = " << s.time;
+        ASSERT_NEAR(energy_change, delivered, 1e-9 * energy_scale)
+            << "energy bookkeeping at t = " << s.time;
         worst_energy = std::max(worst_energy, std::fabs(energy_change - delivered) / energy_scale);
         // Pair collisions conserve P_x and the wall redraws only v_z, so P_x stays 0: roundoff of
         // ~1e-16 per collision random-walks to ~1e-12 over 1e9 events.
         worst_px = std::max(worst_px, std::fabs(total_momentum_x(engine)));
         ASSERT_LT(worst_px, 1e-9) << "P_x at t = " << s.time;
     }
-    std::printf("soak: %llu events, t = %.1f, worst gap %.3g sigma, %llu collisions, %llu TC firings\n",
-                static_cast<unsigned long long>(engine.counts().events), engine.time(), worst_gap,
-                static_cast<unsigned long long>(engine.counts().pair_collisions),
-                static_cast<unsigned long long>(engine.counts().tc_firings));
-    std::printf("soak: worst momentum residual %.3g (wall impulse %.3g), worst relative energy residual %.3g, "
+    std::printf(
+        "soak: %llu events, t = %.1f, worst gap %.3g sigma, %llu collisions, %llu TC firings\n",
+        static_cast<unsigned long long>(engine.counts().events), engine.time(), worst_gap,
+        static_cast<unsigned long long>(engine.counts().pair_collisions),
+        static_cast<unsigned long long>(engine.counts().tc_firings));
+    std::printf("soak: worst momentum residual %.3g (wall impulse %.3g), worst relative energy "
+                "residual %.3g, "
                 "max |P_x| %.3g\n",
                 worst_momentum, engine.books().bottom_wall_momentum, worst_energy, worst_px);
 }

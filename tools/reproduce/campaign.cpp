@@ -3,8 +3,8 @@
 #include "checkpoint.hpp"
 #include "errors.hpp"
 #include "fdr_measurement.hpp"
-#include "realization_file.hpp"
 #include "observers.hpp"
+#include "realization_file.hpp"
 #include "simulation.hpp"
 
 #include <nlohmann/json.hpp>
@@ -34,12 +34,10 @@ std::string base_path(const std::string& out, const std::string& scene) {
     return scene_folder(out, scene) + "/base.json";
 }
 
-// Paper, Fig. 2: K ~ 1.04 Lambda^-1.48 (K = T0 = 1 at Lambda = 0): only a first guess of c/g;
-// the stationary state's own K replaces it.
 double guessed_time_scale(const Scene& scene) {
-    const double lambda = lambda_of(scene.restitution, scene.particles / scene.width);
-    const double kinetic = lambda > 0.0 ? std::min(1.0, 1.04 * std::pow(lambda, -1.48)) : 1.0;
-    return std::sqrt(2.0 * kinetic) / scene.gravity;
+    return std::sqrt(2.0 *
+                     guessed_kinetic_energy(scene.restitution, scene.particles / scene.width)) /
+           scene.gravity;
 }
 
 struct Window {
@@ -66,15 +64,17 @@ Window measure_window(Engine& engine, double length, int blocks) {
     return {k.mean, k.error, z.mean, z.error};
 }
 
-void write_json(const std::string& path, const nlohmann::json& json) { write_file_atomically(path, json.dump(1) + "\n"); }
+void write_json(const std::string& path, const nlohmann::json& json) {
+    write_file_atomically(path, json.dump(1) + "\n");
+}
 
 std::string check_path(const std::string& out, const std::string& scene) {
     return scene_folder(out, scene) + "/check.json";
 }
 
 // The master trajectory from `engine` for `duration`, sampled every `interval`: one rung.
-verify::Realization record_rung(Engine& engine, double duration, double interval, double profile_bin_width,
-                                double width) {
+verify::Realization record_rung(Engine& engine, double duration, double interval,
+                                double profile_bin_width, double width) {
     verify::Realization rung;
     rung.counts_start = engine.counts();
     rung.record_start = engine.time();
@@ -105,7 +105,8 @@ void write_checkpoint(const std::string& path, const Scene& scene, const Engine&
 // Equilibrate and check stationarity (check.json, state_0), then lay out the branch states
 // rung by rung (rung_j.bin, state_j): each rung restarts from the state file before it, so a
 // killed task resumes at its last whole rung with the same bytes. Writes base.json last.
-double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const CampaignOptions& options) {
+double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
+                     const CampaignOptions& options) {
     std::filesystem::create_directories(scene_folder(options.out, needs.name));
     Scene master = campaign_scene(needs, sizes, options.seed);
     master.realization = master_realization;
@@ -122,9 +123,10 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Cam
         for (base.check_attempts = 1; base.check_attempts <= max_attempts; ++base.check_attempts) {
             second = measure_window(engine, sizes.check_window * time_scale, blocks);
             time_scale = std::sqrt(2.0 * second.kinetic) / master.gravity;
-            base.kinetic_drift_z =
-                (second.kinetic - first.kinetic) / std::hypot(first.kinetic_error, second.kinetic_error);
-            base.height_drift_z = (second.height - first.height) / std::hypot(first.height_error, second.height_error);
+            base.kinetic_drift_z = (second.kinetic - first.kinetic) /
+                                   std::hypot(first.kinetic_error, second.kinetic_error);
+            base.height_drift_z = (second.height - first.height) /
+                                  std::hypot(first.height_error, second.height_error);
             if (std::fabs(base.kinetic_drift_z) < 3.0 && std::fabs(base.height_drift_z) < 3.0) {
                 base.stationary = true;
                 break;
@@ -133,12 +135,17 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Cam
         }
         write_checkpoint(state_path(options.out, needs.name, 0), master, engine);
         events += static_cast<double>(engine.counts().events);
-        write_json(check_path(options.out, needs.name),
-                   {{"time_scale", time_scale}, {"kinetic", second.kinetic}, {"height", second.height},
-                    {"kinetic_drift_z", base.kinetic_drift_z}, {"height_drift_z", base.height_drift_z},
-                    {"check_attempts", std::min(base.check_attempts, max_attempts)}, {"stationary", base.stationary},
-                    {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
-                                      " c/g agree in K and Z within 3 combined errors of 8 block means"}});
+        write_json(
+            check_path(options.out, needs.name),
+            {{"time_scale", time_scale},
+             {"kinetic", second.kinetic},
+             {"height", second.height},
+             {"kinetic_drift_z", base.kinetic_drift_z},
+             {"height_drift_z", base.height_drift_z},
+             {"check_attempts", std::min(base.check_attempts, max_attempts)},
+             {"stationary", base.stationary},
+             {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
+                               " c/g agree in K and Z within 3 combined errors of 8 block means"}});
     }
     std::ifstream in(check_path(options.out, needs.name));
     nlohmann::json base = nlohmann::json::parse(in);
@@ -146,16 +153,18 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Cam
     double master_time = 0.0, master_events = 0.0;
     for (int group = 1; group < sizes.groups; ++group) {
         if (std::filesystem::exists(state_path(options.out, needs.name, group))) continue;
-        Engine engine(master, read_checkpoint(state_path(options.out, needs.name, group - 1)).state);
+        Engine engine(master,
+                      read_checkpoint(state_path(options.out, needs.name, group - 1)).state);
         const auto rung = record_rung(engine, sizes.ladder_spacing * time_scale,
-                                      time_scale / sizes.samples_per_time_scale, master.profile_bin_width,
-                                      master.width);
+                                      time_scale / sizes.samples_per_time_scale,
+                                      master.profile_bin_width, master.width);
         events += static_cast<double>(rung.counts_end.events - rung.counts_start.events);
         write_realization(realization_path(options.out, needs.name, "rung", group), rung);
         write_checkpoint(state_path(options.out, needs.name, group), master, engine);
     }
     {
-        const Engine last(master, read_checkpoint(state_path(options.out, needs.name, sizes.groups - 1)).state);
+        const Engine last(
+            master, read_checkpoint(state_path(options.out, needs.name, sizes.groups - 1)).state);
         master_time = last.time();
         master_events = static_cast<double>(last.counts().events);
     }
@@ -187,9 +196,10 @@ class Progress {
         const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
         if (quiet_ || (elapsed - last_ < 2.0 && done_ < total_)) return;
         last_ = elapsed;
-        const double eta = elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
-        std::fprintf(stderr, "[reproduce] %s: %zu / %zu tasks, %.3g events/s, ETA %.0f s\n", stage_.c_str(), done_,
-                     total_, events_ / std::max(elapsed, 1e-9), eta);
+        const double eta =
+            elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
+        std::fprintf(stderr, "[reproduce] %s: %zu / %zu tasks, %.3g events/s, ETA %.0f s\n",
+                     stage_.c_str(), done_, total_, events_ / std::max(elapsed, 1e-9), eta);
     }
     double events() const { return events_; }
 
@@ -204,10 +214,12 @@ class Progress {
 
 // Runs `run(task)` for this rank's share of `tasks` on `threads` OpenMP threads.
 template <class T, class Run>
-void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Progress& progress, Run run) {
+void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Progress& progress,
+               Run run) {
     std::vector<const T*> mine;
     for (std::size_t k = 0; k < tasks.size(); ++k)
-        if (static_cast<int>(k % static_cast<std::size_t>(options.ranks)) == options.rank) mine.push_back(&tasks[k]);
+        if (static_cast<int>(k % static_cast<std::size_t>(options.ranks)) == options.rank)
+            mine.push_back(&tasks[k]);
     std::exception_ptr failure;
     std::mutex failure_mutex;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(options.threads)
@@ -224,15 +236,20 @@ void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Prog
 
 } // namespace
 
-std::string scene_folder(const std::string& out, const std::string& scene) { return out + "/scenes/" + scene; }
+std::string scene_folder(const std::string& out, const std::string& scene) {
+    return out + "/scenes/" + scene;
+}
 
-std::string realization_path(const std::string& out, const std::string& scene, const std::string& kind, int index) {
+std::string realization_path(const std::string& out, const std::string& scene,
+                             const std::string& kind, int index) {
     return scene_folder(out, scene) + "/" + kind + "_" + std::to_string(index) + ".bin";
 }
 
 BaseState read_base_state(const std::string& out, const std::string& scene) {
     std::ifstream in(base_path(out, scene));
-    if (!in) throw ConfigError(base_path(out, scene) + ": missing (the campaign has not reached this scene)");
+    if (!in)
+        throw ConfigError(base_path(out, scene) +
+                          ": missing (the campaign has not reached this scene)");
     const nlohmann::json j = nlohmann::json::parse(in);
     BaseState b;
     b.time_scale = j.at("time_scale");
@@ -309,7 +326,8 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         auto key = std::make_pair(scene, group);
         auto it = states.find(key);
         if (it == states.end())
-            it = states.emplace(key, read_checkpoint(state_path(options.out, scene, group)).state).first;
+            it = states.emplace(key, read_checkpoint(state_path(options.out, scene, group)).state)
+                     .first;
         return it->second;
     };
     options.barrier();
@@ -317,15 +335,18 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     run_share(tasks, options, progress, [&](const Task& task) {
         const BaseState base = read_base_state(options.out, task.needs->name);
         verify::EnsemblePlan plan;
-        plan.scene = realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
+        plan.scene =
+            realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
         plan.decorrelation = sizes.decorrelation * base.time_scale;
         const bool stationary = task.kind == "stationary";
-        const double samples = stationary ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
-                                          : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
+        const double samples =
+            stationary ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
+                       : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
         plan.record = plan.scene.sample_interval * samples;
         const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
         const verify::Realization r = verify::run_realization(plan, state, task.index);
-        write_realization(realization_path(options.out, task.needs->name, task.kind, task.index), r);
+        write_realization(realization_path(options.out, task.needs->name, task.kind, task.index),
+                          r);
         return static_cast<double>(r.counts_end.events);
     });
     options.barrier();

@@ -20,8 +20,8 @@ namespace gfdr::reproduce {
 
 struct CampaignOptions {
     CampaignScale scale = CampaignScale::preview;
-    std::vector<int> figures;  // empty: all
-    std::string out;           // campaign folder
+    std::vector<int> figures; // empty: all
+    std::string out;          // campaign folder
     int threads = 1;
     std::uint64_t seed = 1;
     bool quiet = false;
@@ -31,17 +31,18 @@ struct CampaignOptions {
 
 // What the stationarity task found, read back by the realizations and the reductions.
 struct BaseState {
-    double time_scale = 0.0;   // c/g from K over the second check window
+    double time_scale = 0.0; // c/g from K over the second check window
     double kinetic = 0.0, height = 0.0;
     double kinetic_drift_z = 0.0, height_drift_z = 0.0; // window difference / its error
     int check_attempts = 0;
     bool stationary = false;
-    double master_time = 0.0;  // simulated time of the master trajectory
+    double master_time = 0.0; // simulated time of the master trajectory
     double events = 0.0;
 };
 
 std::string scene_folder(const std::string& out, const std::string& scene);
-std::string realization_path(const std::string& out, const std::string& scene, const std::string& kind, int index);
+std::string realization_path(const std::string& out, const std::string& scene,
+                             const std::string& kind, int index);
 BaseState read_base_state(const std::string& out, const std::string& scene);
 
 // The kinds of realization files: "stationary", "plus", "minus", "small_plus", "small_minus".

@@ -25,6 +25,8 @@ using verify::Realization;
 constexpr double paper_mu_hat = 0.50, paper_omega_hat = 1.7;
 constexpr double agree_z = 3.0;  // |ours - paper| / error below this: agree
 constexpr double agree_p = 1e-3; // a chi^2 p-value above this: consistent
+constexpr double lambda_density_inversion =
+    1.06569; // Lambda_c of Bromberg et al. (paper, Sec. IV A)
 
 struct SceneData {
     SceneNeeds needs;
@@ -43,7 +45,8 @@ class Campaign {
   public:
     explicit Campaign(const CampaignOptions& options)
         : options_(options), sizes_(sizes_for(options.scale)) {
-        for (const SceneNeeds& n : campaign_needs(options.scale, options.figures)) needs_[n.name] = n;
+        for (const SceneNeeds& n : campaign_needs(options.scale, options.figures))
+            needs_[n.name] = n;
     }
     const ScaleSizes& sizes() const { return sizes_; }
     const CampaignOptions& options() const { return options_; }
@@ -55,19 +58,22 @@ class Campaign {
         SceneData d;
         d.needs = needs_.at(name);
         d.base = read_base_state(options_.out, name);
-        d.scene = realization_scene(d.needs, sizes_, options_.seed, "stationary", d.base.time_scale);
+        d.scene =
+            realization_scene(d.needs, sizes_, options_.seed, "stationary", d.base.time_scale);
         auto load = [&](const std::string& kind, int count) {
             auto& list = d.runs[kind];
             for (int i = 0; i < count; ++i) {
                 auto run = read_realization(realization_path(options_.out, name, kind, i));
-                if (!run) throw ConfigError(realization_path(options_.out, name, kind, i) + ": missing");
+                if (!run)
+                    throw ConfigError(realization_path(options_.out, name, kind, i) + ": missing");
                 list.push_back(std::move(*run));
             }
         };
         auto& rungs = d.runs["rung"];
         for (int j = 1; j < sizes_.groups; ++j) {
             auto rung = read_realization(realization_path(options_.out, name, "rung", j));
-            if (!rung) throw ConfigError(realization_path(options_.out, name, "rung", j) + ": missing");
+            if (!rung)
+                throw ConfigError(realization_path(options_.out, name, "rung", j) + ": missing");
             rungs.push_back(std::move(*rung));
         }
         std::vector<double> k, kc, z;
@@ -92,9 +98,11 @@ class Campaign {
         load("small_plus", d.needs.small_steps);
         load("small_minus", d.needs.small_steps);
         if (d.needs.stationary > 0) {
-            d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"], sizes_.segment_samples, groups());
+            d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"],
+                                                     sizes_.segment_samples, groups());
             d.c = analysis::thermal_velocity(d.stationary.kinetic.mean);
-            d.com_kinetic = {0.5 * d.stationary.temperature.mean, 0.5 * d.stationary.temperature.error};
+            d.com_kinetic = {0.5 * d.stationary.temperature.mean,
+                             0.5 * d.stationary.temperature.error};
         }
         return data_.emplace(name, std::move(d)).first->second;
     }
@@ -115,10 +123,10 @@ json series(const std::string& label, const std::string& style, const std::vecto
     return s;
 }
 
-json panel(const std::string& title, const std::string& xlabel, const std::string& ylabel, json list,
-           const std::string& xscale = "linear", const std::string& yscale = "linear") {
-    return {{"title", title}, {"xlabel", xlabel}, {"ylabel", ylabel}, {"xscale", xscale}, {"yscale", yscale},
-            {"series", std::move(list)}};
+json panel(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+           json list, const std::string& xscale = "linear", const std::string& yscale = "linear") {
+    return {{"title", title},   {"xlabel", xlabel}, {"ylabel", ylabel},
+            {"xscale", xscale}, {"yscale", yscale}, {"series", std::move(list)}};
 }
 
 std::string label_r(double r) {
@@ -131,15 +139,26 @@ Claim z_claim(int figure, const std::string& claim, double paper, double ours, d
     char text[64];
     std::snprintf(text, sizeof text, "%.3g", paper);
     char criterion[96];
-    std::snprintf(criterion, sizeof criterion, "|ours - paper| / error = %.2f < %.0f", std::fabs(ours - paper) / error,
-                  agree_z);
+    std::snprintf(criterion, sizeof criterion, "|ours - paper| / error = %.2f < %.0f",
+                  std::fabs(ours - paper) / error, agree_z);
     return {figure, claim, text, ours, error, std::fabs(ours - paper) / error < agree_z, criterion};
+}
+
+// A fitted parameter against the paper's, with the fit's reduced chi^2 (model adequacy).
+Claim fit_claim(int figure, const std::string& claim, double paper, double ours, double error,
+                const analysis::LangevinFit& fit) {
+    Claim c = z_claim(figure, claim, paper, ours, error);
+    char text[64];
+    std::snprintf(text, sizeof text, "; fit reduced chi2 = %.2f over %zu points",
+                  fit.reduced_chi_square, fit.points);
+    c.criterion += text;
+    return c;
 }
 
 Claim p_claim(int figure, const std::string& claim, const analysis::ChiSquareSummary& s) {
     char criterion[128];
-    std::snprintf(criterion, sizeof criterion, "chi2 = %.1f over %zu points, p = %.3g > %.0e", s.chi_square, s.points,
-                  s.p_value, agree_p);
+    std::snprintf(criterion, sizeof criterion, "chi2 = %.1f over %zu points, p = %.3g > %.0e",
+                  s.chi_square, s.points, s.p_value, agree_p);
     return {figure, claim, "holds", s.p_value, 0.0, s.p_value > agree_p, criterion};
 }
 
@@ -156,11 +175,12 @@ std::array<double, 4> line_fit(const std::vector<double>& x, const std::vector<d
         sxy += w * x[i] * y[i];
     }
     const double det = s * sxx - sx * sx;
-    return {(sxx * sy - sx * sxy) / det, (s * sxy - sx * sy) / det, std::sqrt(sxx / det), std::sqrt(s / det)};
+    return {(sxx * sy - sx * sxy) / det, (s * sxy - sx * sy) / det, std::sqrt(sxx / det),
+            std::sqrt(s / det)};
 }
 
-std::vector<std::vector<double>> sample_series(const std::vector<Realization>& runs, double SystemSample::*field,
-                                               double scale = 1.0) {
+std::vector<std::vector<double>> sample_series(const std::vector<Realization>& runs,
+                                               double SystemSample::*field, double scale = 1.0) {
     std::vector<std::vector<double>> out;
     for (const Realization& r : runs) {
         std::vector<double> v;
@@ -182,17 +202,20 @@ analysis::FrequencyGrid response_grid(const SceneData& d) {
 verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d, bool small = false) {
     const ScaleSizes& s = campaign.sizes();
     const std::string prefix = small ? "small_" : "";
-    auto m = verify::reduce_response(d.scene, small ? s.small_step : s.relative_step, d.runs[prefix + "plus"],
-                                     d.runs[prefix + "minus"], s.integration * d.base.time_scale, response_grid(d),
+    auto m = verify::reduce_response(d.scene, small ? s.small_step : s.relative_step,
+                                     d.runs[prefix + "plus"], d.runs[prefix + "minus"],
+                                     s.integration * d.base.time_scale, response_grid(d),
                                      d.stationary.height.mean, campaign.groups(), !small);
     // The +-dg average cancels the first order in dg; dg/g times the half-difference bounds the
     // rest and joins the errors as a systematic.
     const double step = small ? s.small_step : s.relative_step;
     for (std::size_t j = 0; j < m.response.imag_part.size(); ++j) {
         m.response.imag_error[j] =
-            std::hypot(m.response.imag_error[j], step * 0.5 * std::fabs(m.plus.imag_part[j] - m.minus.imag_part[j]));
+            std::hypot(m.response.imag_error[j],
+                       step * 0.5 * std::fabs(m.plus.imag_part[j] - m.minus.imag_part[j]));
         m.response.real_error[j] =
-            std::hypot(m.response.real_error[j], step * 0.5 * std::fabs(m.plus.real_part[j] - m.minus.real_part[j]));
+            std::hypot(m.response.real_error[j],
+                       step * 0.5 * std::fabs(m.plus.real_part[j] - m.minus.real_part[j]));
     }
     return m;
 }
@@ -203,8 +226,9 @@ FigureOutput figure1(Campaign& campaign) {
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.scene(r, 1e-3);
         const Realization& last = d.runs["rung"].back();
-        panels.push_back(panel("snapshot, " + label_r(r), "x [sigma]", "z [sigma]",
-                               json::array({series("disks", "disks", last.snapshot_x, last.snapshot_z)})));
+        panels.push_back(
+            panel("snapshot, " + label_r(r), "x [sigma]", "z [sigma]",
+                  json::array({series("disks", "disks", last.snapshot_x, last.snapshot_z)})));
     }
     json profiles = json::array();
     for (double r : {0.999, 0.992}) {
@@ -213,20 +237,25 @@ FigureOutput figure1(Campaign& campaign) {
         const auto& runs = d.runs["rung"];
         for (std::size_t b = 0; b < runs.front().profile.size(); ++b) {
             double sum = 0;
-            for (const Realization& run : runs) sum += b < run.profile.size() ? run.profile[b].area_fraction : 0.0;
+            for (const Realization& run : runs)
+                sum += b < run.profile.size() ? run.profile[b].area_fraction : 0.0;
             z.push_back(runs.front().profile[b].z);
             phi.push_back(sum / static_cast<double>(runs.size()));
         }
-        const auto peak = static_cast<std::size_t>(std::max_element(phi.begin(), phi.end()) - phi.begin());
+        const auto peak =
+            static_cast<std::size_t>(std::max_element(phi.begin(), phi.end()) - phi.begin());
         if (r == 0.999) {
-            f.claims.push_back({1, "r = 0.999: one dilute peak (area fraction < 0.06)", "< 0.06", phi[peak], 0.0,
-                                phi[peak] < 0.06, "maximum of the time-averaged area fraction"});
-            f.claims.push_back({1, "r = 0.999: profile peak near z = 350", "350", z[peak], d.scene.profile_bin_width,
-                                std::fabs(z[peak] - 350.0) < 100.0, "peak height within 100 sigma"});
+            f.claims.push_back({1, "r = 0.999: one dilute peak (area fraction < 0.06)", "< 0.06",
+                                phi[peak], 0.0, phi[peak] < 0.06,
+                                "maximum of the time-averaged area fraction"});
+            f.claims.push_back({1, "r = 0.999: profile peak near z = 350", "350", z[peak],
+                                d.scene.profile_bin_width, std::fabs(z[peak] - 350.0) < 100.0,
+                                "peak height within 100 sigma"});
         } else {
-            f.claims.push_back({1, "r = 0.992: density inversion (peak above a dilute layer at the wall)",
-                                "peak/wall > 1", phi[peak] / std::max(phi.front(), 1e-12), 0.0,
-                                phi[peak] > 1.5 * phi.front() && peak > 0, "peak / lowest bin > 1.5"});
+            f.claims.push_back(
+                {1, "r = 0.992: density inversion (peak above a dilute layer at the wall)",
+                 "peak/wall > 1", phi[peak] / std::max(phi.front(), 1e-12), 0.0,
+                 phi[peak] > 1.5 * phi.front() && peak > 0, "peak / lowest bin > 1.5"});
         }
         profiles.push_back(series(label_r(r), "line", z, phi));
     }
@@ -245,6 +274,9 @@ FigureOutput figure2(Campaign& campaign) {
         ke.push_back(d.block_kinetic.error);
         kc.push_back(d.block_com_kinetic.mean);
         kce.push_back(d.block_com_kinetic.error);
+        // Below Lambda_c = 1.066 (Bromberg et al.) there is no density inversion and K -> T0 as
+        // Lambda -> 0: the power law is fitted where the column is inverted.
+        if (lambda.back() <= lambda_density_inversion) continue;
         log_l.push_back(std::log(lambda.back()));
         log_k.push_back(std::log(k.back()));
         log_e.push_back(ke.back() / k.back());
@@ -257,25 +289,31 @@ FigureOutput figure2(Campaign& campaign) {
         fit_y.push_back(a * std::pow(l, b));
         paper_y.push_back(1.04 * std::pow(l, -1.48));
     }
-    f.claims.push_back(z_claim(2, "K_bar = a Lambda^b: prefactor a", 1.04, a, a_error));
-    f.claims.push_back(z_claim(2, "K_bar = a Lambda^b: exponent b", -1.48, b, b_error));
-    const auto lowest = static_cast<std::size_t>(std::min_element(kc.begin(), kc.end()) - kc.begin());
-    f.claims.push_back({2, "K_COMz has its minimum near Lambda = 2 (r = 0.999)", "2", lambda[lowest], 0.0,
-                        lambda[lowest] > 1.2 && lambda[lowest] < 2.9,
-                        "Lambda of the smallest K_COMz among the eight r lies between the neighbours of 1.98"});
+    f.claims.push_back(
+        z_claim(2, "K_bar = a Lambda^b (Lambda > 1.066): prefactor a", 1.04, a, a_error));
+    f.claims.push_back(
+        z_claim(2, "K_bar = a Lambda^b (Lambda > 1.066): exponent b", -1.48, b, b_error));
+    const auto lowest =
+        static_cast<std::size_t>(std::min_element(kc.begin(), kc.end()) - kc.begin());
+    f.claims.push_back(
+        {2, "K_COMz has its minimum near Lambda = 2 (r = 0.999)", "2", lambda[lowest], 0.0,
+         lambda[lowest] > 1.2 && lambda[lowest] < 2.9,
+         "Lambda of the smallest K_COMz among the eight r lies between the neighbours of 1.98"});
     // Equipartition 2 K_COMz = K_bar breaks for Lambda > 2: at r = 0.99.
     const double ratio = 2 * kc.back() / k.back();
     const double ratio_error = ratio * std::hypot(kce.back() / kc.back(), ke.back() / k.back());
-    f.claims.push_back({2, "equipartition 2 K_COMz = K_bar broken for Lambda > 2 (r = 0.99)", "!= 1", ratio,
-                        ratio_error, std::fabs(ratio - 1.0) > agree_z * ratio_error,
+    f.claims.push_back({2, "equipartition 2 K_COMz = K_bar broken for Lambda > 2 (r = 0.99)",
+                        "!= 1", ratio, ratio_error, std::fabs(ratio - 1.0) > agree_z * ratio_error,
                         "|2 K_COMz / K_bar - 1| > 3 errors"});
-    f.data = {{"title", "K_bar and K_COMz against Lambda (g = 1e-3)"},
-              {"panels", json::array({panel("", "Lambda", "energy per disk / of the COM",
-                                            json::array({series("K_bar", "points", lambda, k, ke),
-                                                         series("K_COMz", "points", lambda, kc, kce),
-                                                         series("fit a Lambda^b", "line", fit_x, fit_y),
-                                                         series("paper 1.04 Lambda^-1.48", "dashed", fit_x, paper_y)}),
-                                            "log", "log")})}};
+    f.data = {
+        {"title", "K_bar and K_COMz against Lambda (g = 1e-3)"},
+        {"panels", json::array({panel(
+                       "", "Lambda", "energy per disk / of the COM",
+                       json::array({series("K_bar", "points", lambda, k, ke),
+                                    series("K_COMz", "points", lambda, kc, kce),
+                                    series("fit a Lambda^b", "line", fit_x, fit_y),
+                                    series("paper 1.04 Lambda^-1.48", "dashed", fit_x, paper_y)}),
+                       "log", "log")})}};
     return f;
 }
 
@@ -296,19 +334,22 @@ FigureOutput figure3(Campaign& campaign) {
     std::vector<double> line_x, line_y;
     if (kfit.size() >= 3) {
         const auto fit = line_fit(kfit, zfit, zfit_err);
-        f.claims.push_back(z_claim(3, "Z_bar = K_bar/(m g) + const for K_bar > 0.1: slope", 1e3, fit[1], fit[3]));
+        f.claims.push_back(
+            z_claim(3, "Z_bar = K_bar/(m g) + const for K_bar > 0.1: slope", 1e3, fit[1], fit[3]));
         for (double x : k) {
             line_x.push_back(x);
             line_y.push_back(fit[0] + fit[1] * x);
         }
     } else {
-        f.claims.push_back({3, "Z_bar = K_bar/(m g) + const for K_bar > 0.1: slope", "1000", 0, 0, false,
-                            "fewer than 3 points with K_bar > 0.1: not tested"});
+        f.claims.push_back({3, "Z_bar = K_bar/(m g) + const for K_bar > 0.1: slope", "1000", 0, 0,
+                            false, "fewer than 3 points with K_bar > 0.1: not tested"});
     }
-    f.data = {{"title", "Z_bar against K_bar (g = 1e-3)"},
-              {"panels", json::array({panel("", "K_bar", "Z_bar [sigma]",
-                                            json::array({series("simulation", "points", k, z, ze),
-                                                         series("fit (K_bar > 0.1)", "line", line_x, line_y)}))})}};
+    f.data = {
+        {"title", "Z_bar against K_bar (g = 1e-3)"},
+        {"panels",
+         json::array({panel("", "K_bar", "Z_bar [sigma]",
+                            json::array({series("simulation", "points", k, z, ze),
+                                         series("fit (K_bar > 0.1)", "line", line_x, line_y)}))})}};
     return f;
 }
 
@@ -328,10 +369,12 @@ FigureOutput figure4(Campaign& campaign) {
     // c ~ K^1/2 ~ g^(b/2): the change of c when g grows by 10%.
     const double change = std::pow(1.1, fit[1] / 2) - 1.0;
     const double change_error = std::fabs(std::pow(1.1, fit[1] / 2) * std::log(1.1) / 2 * fit[3]);
-    f.claims.push_back({4, "c(g) changes by a few percent when g grows by 10%", "a few %", 100 * change,
-                        100 * change_error, std::fabs(change) < 0.1, "|change| < 10% (from a power-law fit of K_bar(g))"});
+    f.claims.push_back({4, "c(g) changes by a few percent when g grows by 10%", "a few %",
+                        100 * change, 100 * change_error, std::fabs(change) < 0.1,
+                        "|change| < 10% (from a power-law fit of K_bar(g))"});
     f.data = {{"title", "K_bar against g (r = 0.992)"},
-              {"panels", json::array({panel("", "g", "K_bar", json::array({series("simulation", "points", g, k, ke)}),
+              {"panels", json::array({panel("", "g", "K_bar",
+                                            json::array({series("simulation", "points", g, k, ke)}),
                                             "log", "log")})}};
     return f;
 }
@@ -342,11 +385,12 @@ FigureOutput figure5(Campaign& campaign) {
     std::vector<double> c, gauss;
     for (double r : fdr_restitutions()) {
         SceneData& d = campaign.scene(r, 1e-3);
-        const auto velocities =
-            verify::concatenate_groups(sample_series(d.runs["stationary"], &SystemSample::Vz), campaign.groups());
+        const auto velocities = verify::concatenate_groups(
+            sample_series(d.runs["stationary"], &SystemSample::Vz), campaign.groups());
         const auto p = analysis::scaled_velocity_distribution(velocities);
         std::vector<double> centre;
-        for (std::size_t b = 0; b < p.bin_low.size(); ++b) centre.push_back(0.5 * (p.bin_low[b] + p.bin_high[b]));
+        for (std::size_t b = 0; b < p.bin_low.size(); ++b)
+            centre.push_back(0.5 * (p.bin_low[b] + p.bin_high[b]));
         list.push_back(series(label_r(r), "points", centre, p.density, p.density_error));
         if (gauss.empty()) {
             c = centre;
@@ -382,8 +426,8 @@ ScaledSpectrum scaled_spectrum(const SceneData& d, double omega_hat_max) {
     return out;
 }
 
-std::pair<std::vector<double>, std::vector<double>> model_curve(double (*model)(double, double, double), double mu,
-                                                                double omega0, double top) {
+std::pair<std::vector<double>, std::vector<double>>
+model_curve(double (*model)(double, double, double), double mu, double omega0, double top) {
     std::vector<double> x, y;
     for (double w = 0.02; w <= top; w += 0.02) {
         x.push_back(w);
@@ -392,7 +436,9 @@ std::pair<std::vector<double>, std::vector<double>> model_curve(double (*model)(
     return {x, y};
 }
 
-bool fits_the_paper_band(double r) { return r <= 0.996; }
+bool fits_the_paper_band(double r) {
+    return r <= 0.996;
+}
 
 FigureOutput figure6(Campaign& campaign) {
     FigureOutput f{6, {}, {}};
@@ -411,17 +457,22 @@ FigureOutput figure6(Campaign& campaign) {
             }
     }
     const auto fit = analysis::fit_scaled_spectrum(fit_w, fit_s, fit_e);
-    f.claims.push_back(z_claim(6, "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): mu_hat", paper_mu_hat,
-                               fit.mu_hat, fit.mu_hat_error));
-    f.claims.push_back(z_claim(6, "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): Omega_hat", paper_omega_hat,
-                               fit.omega_hat, fit.omega_hat_error));
-    const auto [px, py] = model_curve(analysis::scaled_power_spectrum, paper_mu_hat, paper_omega_hat, 8.0);
-    const auto [ox, oy] = model_curve(analysis::scaled_power_spectrum, fit.mu_hat, fit.omega_hat, 8.0);
+    f.claims.push_back(fit_claim(6,
+                                 "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): mu_hat",
+                                 paper_mu_hat, fit.mu_hat, fit.mu_hat_error, fit));
+    f.claims.push_back(
+        fit_claim(6, "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): Omega_hat",
+                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, fit));
+    const auto [px, py] =
+        model_curve(analysis::scaled_power_spectrum, paper_mu_hat, paper_omega_hat, 8.0);
+    const auto [ox, oy] =
+        model_curve(analysis::scaled_power_spectrum, fit.mu_hat, fit.omega_hat, 8.0);
     scaled.push_back(series("paper mu_hat = 0.50, Omega_hat = 1.7", "line", px, py));
     scaled.push_back(series("our fit", "dashed", ox, oy));
     f.data = {{"title", "Power spectrum of Z and its scaled form (g = 1e-3)"},
               {"panels", json::array({panel("S(omega)", "omega", "S(omega)", raw, "log", "log"),
-                                      panel("scaled", "omega_hat = omega c/g", "S_hat", scaled, "linear", "log")})}};
+                                      panel("scaled", "omega_hat = omega c/g", "S_hat", scaled,
+                                            "linear", "log")})}};
     return f;
 }
 
@@ -434,12 +485,14 @@ FigureOutput figure7(Campaign& campaign) {
         options.sample_interval = d.scene.sample_interval;
         options.segment_length = campaign.sizes().segment_samples;
         const auto kinetic = analysis::estimate_power_spectrum(
-            verify::concatenate_groups(sample_series(d.runs["stationary"], &SystemSample::K, 1.0 / d.scene.gravity),
-                                       campaign.groups()),
+            verify::concatenate_groups(
+                sample_series(d.runs["stationary"], &SystemSample::K, 1.0 / d.scene.gravity),
+                campaign.groups()),
             options);
         const ScaledSpectrum z = scaled_spectrum(d, 8.0);
         std::vector<double> w, sk, ske;
-        for (std::size_t k = kinetic.first_reliable_bin; k < kinetic.first_reliable_bin + z.omega.size(); ++k) {
+        for (std::size_t k = kinetic.first_reliable_bin;
+             k < kinetic.first_reliable_bin + z.omega.size(); ++k) {
             w.push_back(kinetic.angular_frequency[k]);
             sk.push_back(kinetic.power[k]);
             ske.push_back(kinetic.standard_error[k]);
@@ -450,22 +503,25 @@ FigureOutput figure7(Campaign& campaign) {
             diff += sk[k] - z.power[k];
             variance += ske[k] * ske[k] + z.error[k] * z.error[k];
         }
-        const double lowest = sk[0] + sk[1] + sk[2], lowest_z = z.power[0] + z.power[1] + z.power[2];
-        f.claims.push_back({7, "near omega = 0 the spectrum of delta K / m g matches S(omega), " + label_r(r),
-                            "ratio 1", lowest / lowest_z, std::sqrt(variance) / lowest_z,
-                            std::fabs(diff) < agree_z * std::sqrt(variance),
-                            "sum of the three lowest reliable bins agree within 3 errors"});
-        panels.push_back(panel(label_r(r), "omega", "power spectrum",
-                               json::array({series("S(omega) of delta Z", "points", z.omega, z.power, z.error),
-                                            series("of delta K / m g", "points", w, sk, ske)}),
-                               "log", "log"));
+        const double lowest = sk[0] + sk[1] + sk[2],
+                     lowest_z = z.power[0] + z.power[1] + z.power[2];
+        f.claims.push_back(
+            {7, "near omega = 0 the spectrum of delta K / m g matches S(omega), " + label_r(r),
+             "ratio 1", lowest / lowest_z, std::sqrt(variance) / lowest_z,
+             std::fabs(diff) < agree_z * std::sqrt(variance),
+             "sum of the three lowest reliable bins agree within 3 errors"});
+        panels.push_back(
+            panel(label_r(r), "omega", "power spectrum",
+                  json::array({series("S(omega) of delta Z", "points", z.omega, z.power, z.error),
+                               series("of delta K / m g", "points", w, sk, ske)}),
+                  "log", "log"));
     }
     f.data = {{"title", "Spectrum of delta K / m g against S(omega)"}, {"panels", panels}};
     return f;
 }
 
-json response_series(const std::string& label, const analysis::FrequencyResponse& m, bool imaginary, double scale_w,
-                     double scale_chi) {
+json response_series(const std::string& label, const analysis::FrequencyResponse& m, bool imaginary,
+                     double scale_w, double scale_chi) {
     std::vector<double> w, y, e;
     for (std::size_t k = 0; k < m.angular_frequency.size(); ++k) {
         w.push_back(m.angular_frequency[k] * scale_w);
@@ -481,8 +537,10 @@ FigureOutput figure8(Campaign& campaign) {
     const auto big = response_of(campaign, d);
     const auto small = response_of(campaign, d, true);
     char big_label[64], small_label[64];
-    std::snprintf(big_label, sizeof big_label, "dg/g = %g, scaling relation", campaign.sizes().relative_step);
-    std::snprintf(small_label, sizeof small_label, "dg/g = %g, no scaling", campaign.sizes().small_step);
+    std::snprintf(big_label, sizeof big_label, "dg/g = %g, scaling relation",
+                  campaign.sizes().relative_step);
+    std::snprintf(small_label, sizeof small_label, "dg/g = %g, no scaling",
+                  campaign.sizes().small_step);
     std::vector<double> z;
     std::vector<double> dofs;
     for (std::size_t k = 0; k < big.response.imag_part.size(); k += 2) {
@@ -490,20 +548,25 @@ FigureOutput figure8(Campaign& campaign) {
             const double a = imaginary ? big.response.imag_part[k] : big.response.real_part[k];
             const double b = imaginary ? small.response.imag_part[k] : small.response.real_part[k];
             const double ea = imaginary ? big.response.imag_error[k] : big.response.real_error[k];
-            const double eb = imaginary ? small.response.imag_error[k] : small.response.real_error[k];
+            const double eb =
+                imaginary ? small.response.imag_error[k] : small.response.real_error[k];
             z.push_back((a - b) / std::hypot(ea, eb));
             dofs.push_back(static_cast<double>(campaign.groups()) - 1.0);
         }
     }
-    f.claims.push_back(p_claim(8, "chi from dg/g = 0.1 with the scaling relation matches dg/g = 0.01 without it",
-                               analysis::chi_square_of_t_scores(z, dofs)));
-    f.data = {{"title", "chi', chi'' at r = 0.992 from two step sizes"},
-              {"panels", json::array({panel("chi'", "omega", "chi'",
-                                            json::array({response_series(big_label, big.response, false, 1, 1),
-                                                         response_series(small_label, small.response, false, 1, 1)})),
-                                      panel("chi''", "omega", "chi''",
-                                            json::array({response_series(big_label, big.response, true, 1, 1),
-                                                         response_series(small_label, small.response, true, 1, 1)}))})}};
+    f.claims.push_back(
+        p_claim(8, "chi from dg/g = 0.1 with the scaling relation matches dg/g = 0.01 without it",
+                analysis::chi_square_of_t_scores(z, dofs)));
+    f.data = {
+        {"title", "chi', chi'' at r = 0.992 from two step sizes"},
+        {"panels",
+         json::array(
+             {panel("chi'", "omega", "chi'",
+                    json::array({response_series(big_label, big.response, false, 1, 1),
+                                 response_series(small_label, small.response, false, 1, 1)})),
+              panel("chi''", "omega", "chi''",
+                    json::array({response_series(big_label, big.response, true, 1, 1),
+                                 response_series(small_label, small.response, true, 1, 1)}))})}};
     return f;
 }
 
@@ -531,13 +594,17 @@ FigureOutput figure9(Campaign& campaign) {
         }
     }
     const auto fit = analysis::fit_scaled_response(w, re, ree, im, ime);
-    f.claims.push_back(z_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): mu_hat", paper_mu_hat,
-                               fit.mu_hat, fit.mu_hat_error));
-    f.claims.push_back(z_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): Omega_hat",
-                               paper_omega_hat, fit.omega_hat, fit.omega_hat_error));
-    const auto [rx, ry] = model_curve(analysis::scaled_response_real, paper_mu_hat, paper_omega_hat, 8.0);
+    f.claims.push_back(
+        fit_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): mu_hat",
+                  paper_mu_hat, fit.mu_hat, fit.mu_hat_error, fit));
+    f.claims.push_back(
+        fit_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): Omega_hat",
+                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, fit));
+    const auto [rx, ry] =
+        model_curve(analysis::scaled_response_real, paper_mu_hat, paper_omega_hat, 8.0);
     real.push_back(series("paper mu_hat = 0.50, Omega_hat = 1.7", "line", rx, ry));
-    const auto [ix, iy] = model_curve(analysis::scaled_response_imag, paper_mu_hat, paper_omega_hat, 8.0);
+    const auto [ix, iy] =
+        model_curve(analysis::scaled_response_imag, paper_mu_hat, paper_omega_hat, 8.0);
     imag.push_back(series("paper mu_hat = 0.50, Omega_hat = 1.7", "line", ix, iy));
     f.data = {{"title", "Scaled response chi_hat', chi_hat'' (g = 1e-3)"},
               {"panels", json::array({panel("chi_hat'", "omega_hat", "chi_hat'", real),
@@ -550,19 +617,24 @@ struct FdrPanel {
     json panel;
     analysis::ChiSquareSummary band;
 };
-FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat, double high_hat) {
+FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat,
+                   double high_hat) {
     const auto m = response_of(campaign, d);
     const auto grid = response_grid(d);
-    const auto fdr = analysis::compare_fdr(d.stationary.spectrum, d.stationary.effective_temperature, m.response, grid,
-                                           m.response.realizations);
+    const auto fdr =
+        analysis::compare_fdr(d.stationary.spectrum, d.stationary.effective_temperature, m.response,
+                              grid, m.response.realizations);
     const double time_scale = d.c / d.scene.gravity;
     const std::size_t stride = analysis::band_stride(
         grid.spacing, analysis::independent_bin_stride(d.stationary.spectrum.window),
         2.0 * M_PI / (1.1 * campaign.sizes().integration * d.base.time_scale));
-    const auto band = analysis::fdr_band_statistic(fdr, low_hat / time_scale, high_hat / time_scale, stride);
+    const auto band =
+        analysis::fdr_band_statistic(fdr, low_hat / time_scale, high_hat / time_scale, stride);
     return {panel(title, "omega", "omega S / 2 T_eff, chi''",
-                  json::array({series("omega S / 2 T_eff", "points", fdr.angular_frequency, fdr.lhs, fdr.lhs_error),
-                               series("chi''", "points", fdr.angular_frequency, fdr.rhs, fdr.rhs_error)})),
+                  json::array(
+                      {series("omega S / 2 T_eff", "points", fdr.angular_frequency, fdr.lhs,
+                              fdr.lhs_error),
+                       series("chi''", "points", fdr.angular_frequency, fdr.rhs, fdr.rhs_error)})),
             band};
 }
 
@@ -571,8 +643,8 @@ FigureOutput figure10(Campaign& campaign) {
     SceneData& d = campaign.scene(1.0, 1e-2);
     const FdrPanel p = fdr_panel(campaign, d, "r = 1, g = 1e-2", 0.0, 8.0);
     f.claims.push_back(p_claim(10, "r = 1: the FDR holds at every omega (omega_hat <= 8)", p.band));
-    f.claims.push_back(z_claim(10, "r = 1: T_eff = 2 K_COMz = T0", 1.0, d.stationary.temperature.mean,
-                               d.stationary.temperature.error));
+    f.claims.push_back(z_claim(10, "r = 1: T_eff = 2 K_COMz = T0", 1.0,
+                               d.stationary.temperature.mean, d.stationary.temperature.error));
     f.data = {{"title", "FDR at r = 1 (equilibrium)"}, {"panels", json::array({p.panel})}};
     return f;
 }
@@ -586,17 +658,22 @@ FigureOutput figure11(Campaign& campaign) {
         // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
         const FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
         panels.push_back(p.panel);
-        f.claims.push_back(p_claim(11, "FDR holds near the peak (omega_hat in [1, 4]), " + label_r(r), p.band));
+        f.claims.push_back(
+            p_claim(11, "FDR holds near the peak (omega_hat in [1, 4]), " + label_r(r), p.band));
         const double t = d.stationary.kinetic.mean, te = d.stationary.temperature.mean;
         r_list.push_back(r);
         ratio.push_back(te / t);
-        ratio_error.push_back(te / t * std::hypot(d.stationary.temperature.error / te, d.stationary.kinetic.error / t));
+        ratio_error.push_back(
+            te / t *
+            std::hypot(d.stationary.temperature.error / te, d.stationary.kinetic.error / t));
         if (r <= 0.996)
-            f.claims.push_back({11, "T_eff > 3 T for r <= 0.996, " + label_r(r), "> 3", ratio.back(),
-                                ratio_error.back(), ratio.back() > 3.0, "T_eff / T above 3"});
+            f.claims.push_back({11, "T_eff > 3 T for r <= 0.996, " + label_r(r), "> 3",
+                                ratio.back(), ratio_error.back(), ratio.back() > 3.0,
+                                "T_eff / T above 3"});
     }
-    panels.push_back(panel("T_eff / T", "r", "T_eff / T", json::array({series("T_eff / T", "points", r_list, ratio,
-                                                                               ratio_error)})));
+    panels.push_back(
+        panel("T_eff / T", "r", "T_eff / T",
+              json::array({series("T_eff / T", "points", r_list, ratio, ratio_error)})));
     f.data = {{"title", "FDR for r = 0.999 ... 0.99 (g = 1e-3)"}, {"panels", panels}};
     return f;
 }
@@ -606,12 +683,12 @@ FigureOutput figure11(Campaign& campaign) {
 std::vector<FigureOutput> reduce_figures(const CampaignOptions& options) {
     Campaign campaign(options);
     using Reduction = FigureOutput (*)(Campaign&);
-    const Reduction reductions[] = {figure1, figure2, figure3, figure4, figure5, figure6,
+    const Reduction reductions[] = {figure1, figure2, figure3, figure4,  figure5, figure6,
                                     figure7, figure8, figure9, figure10, figure11};
     std::vector<FigureOutput> out;
     for (int figure = 1; figure <= 11; ++figure) {
-        if (!options.figures.empty() &&
-            std::find(options.figures.begin(), options.figures.end(), figure) == options.figures.end())
+        if (!options.figures.empty() && std::find(options.figures.begin(), options.figures.end(),
+                                                  figure) == options.figures.end())
             continue;
         FigureOutput f = reductions[figure - 1](campaign);
         f.data["figure"] = figure;

@@ -14,8 +14,8 @@ namespace gfdr::reproduce {
 
 struct Claim {
     int figure = 0;
-    std::string claim;    // what the paper says
-    std::string paper;    // the paper's value
+    std::string claim; // what the paper says
+    std::string paper; // the paper's value
     double ours = 0.0, error = 0.0;
     bool agree = false;
     std::string criterion; // how agreement was decided

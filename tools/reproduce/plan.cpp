@@ -57,7 +57,9 @@ ScaleSizes sizes_for(CampaignScale scale) {
 }
 
 std::string to_string(CampaignScale scale) {
-    return scale == CampaignScale::paper ? "paper" : scale == CampaignScale::tiny ? "tiny" : "preview";
+    return scale == CampaignScale::paper  ? "paper"
+           : scale == CampaignScale::tiny ? "tiny"
+                                          : "preview";
 }
 
 const std::vector<double>& paper_restitutions() {
@@ -80,7 +82,17 @@ std::string scene_name(double restitution, double gravity) {
 }
 
 double lambda_of(double restitution, double monolayers) {
-    return 0.5 * std::sqrt(std::numbers::pi) * monolayers * std::sqrt((1.0 - restitution) * (1.0 + restitution));
+    return 0.5 * std::sqrt(std::numbers::pi) * monolayers *
+           std::sqrt((1.0 - restitution) * (1.0 + restitution));
+}
+
+double guessed_kinetic_energy(double restitution, double monolayers) {
+    const double lambda = lambda_of(restitution, monolayers);
+    return lambda > 0.0 ? std::min(1.0, 1.04 * std::pow(lambda, -1.48)) : 1.0;
+}
+
+double guessed_events_per_time_scale(double restitution, double gravity, double monolayers) {
+    return 1.1 * 2.0 * guessed_kinetic_energy(restitution, monolayers) / gravity + 80.0;
 }
 
 std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<int>& figures) {
@@ -94,7 +106,8 @@ std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<in
         return n;
     };
     auto wants = [&](int figure) {
-        return figures.empty() || std::find(figures.begin(), figures.end(), figure) != figures.end();
+        return figures.empty() ||
+               std::find(figures.begin(), figures.end(), figure) != figures.end();
     };
     auto at_least = [](int& count, int wanted) { count = std::max(count, wanted); };
     // Figs. 1-4 need only the master trajectory of their scenes (its rungs).
@@ -107,9 +120,11 @@ std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<in
     if (wants(4))
         for (double g : fig4_gravities()) need(fig4_restitution, g);
     if (wants(5) || wants(6) || wants(11))
-        for (double r : fdr_restitutions()) at_least(need(r, 1e-3).stationary, s.stationary_realizations);
+        for (double r : fdr_restitutions())
+            at_least(need(r, 1e-3).stationary, s.stationary_realizations);
     if (wants(7))
-        for (double r : {0.999, 0.992}) at_least(need(r, 1e-3).stationary, s.stationary_realizations);
+        for (double r : {0.999, 0.992})
+            at_least(need(r, 1e-3).stationary, s.stationary_realizations);
     if (wants(8)) {
         SceneNeeds& n = need(0.992, 1e-3);
         at_least(n.stationary, s.stationary_realizations);

@@ -17,10 +17,10 @@ enum class CampaignScale { tiny, preview, paper };
 struct ScaleSizes {
     int particles = 0;
     double width = 0.0;
-    int groups = 0;                  // branch states per scene (independent error groups)
-    double ladder_spacing = 0.0;     // c/g between branch states on the master trajectory; the
-                                     // rungs between them are the blocks of the long-time
-                                     // averages (Figs. 1-4)
+    int groups = 0;              // branch states per scene (independent error groups)
+    double ladder_spacing = 0.0; // c/g between branch states on the master trajectory; the
+                                 // rungs between them are the blocks of the long-time
+                                 // averages (Figs. 1-4)
     // The column fills its Boltzmann-like profile by heat conduction from the wall, on
     // tau_therm ~ N_z c/g (an r = 1, N_z = 10 column reached K = 0.90 T0 after 2 N_z c/g and
     // 0.99 T0 after 14): equilibrate 4 N_z c/g, then check with windows of N_z c/g.
@@ -44,9 +44,9 @@ std::string to_string(CampaignScale scale);
 struct SceneNeeds {
     std::string name;
     double restitution = 1.0, gravity = 1e-3;
-    int stationary = 0;   // realizations (a prefix of the scene's stationary ensemble)
-    int steps = 0;        // per sign at relative_step
-    int small_steps = 0;  // per sign at small_step
+    int stationary = 0;  // realizations (a prefix of the scene's stationary ensemble)
+    int steps = 0;       // per sign at relative_step
+    int small_steps = 0; // per sign at small_step
 };
 
 // The scenes and ensemble sizes the chosen figures (1..11; empty: all) need.
@@ -65,5 +65,13 @@ std::string scene_name(double restitution, double gravity);
 
 // Lambda = (sqrt(pi)/2) N_z (1 - r^2)^(1/2), Eq. (lambda).
 double lambda_of(double restitution, double monolayers);
+
+// A first guess of K_bar from the paper's fit K = 1.04 Lambda^-1.48 (at most T0 = 1), for
+// planning only: the stationary state's own K replaces it.
+double guessed_kinetic_energy(double restitution, double monolayers);
+
+// Events of one disk per c/g: cell crossings over its flight l = 2K/g (1.1 per sigma, measured)
+// plus ~80 collisions (N_z = 50 columns, preview runs of 2026-12-15).
+double guessed_events_per_time_scale(double restitution, double gravity, double monolayers);
 
 } // namespace gfdr::reproduce

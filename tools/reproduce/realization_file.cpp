@@ -22,7 +22,8 @@ class Writer {
     template <class T>
     void vector(const std::vector<T>& v) {
         value<std::uint64_t>(v.size());
-        if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+        if (!v.empty())
+            bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
     }
     std::string& bytes() { return bytes_; }
 
@@ -32,7 +33,8 @@ class Writer {
 
 class Reader {
   public:
-    Reader(const std::string& bytes, std::string source) : bytes_(bytes), source_(std::move(source)) {}
+    Reader(const std::string& bytes, std::string source)
+        : bytes_(bytes), source_(std::move(source)) {}
     template <class T>
     T value() {
         T v;
@@ -109,10 +111,13 @@ std::optional<verify::Realization> read_realization(const std::string& path) {
         check.fail("wrong magic or too short");
     std::uint64_t stored;
     std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
-    if (stored != checkpoint_checksum(bytes.data(), bytes.size() - sizeof stored)) check.fail("checksum mismatch");
-    const std::string body = bytes.substr(sizeof magic, bytes.size() - sizeof magic - sizeof stored);
+    if (stored != checkpoint_checksum(bytes.data(), bytes.size() - sizeof stored))
+        check.fail("checksum mismatch");
+    const std::string body =
+        bytes.substr(sizeof magic, bytes.size() - sizeof magic - sizeof stored);
     Reader read(body, path);
-    if (read.value<std::uint32_t>() != realization_format_version) read.fail("another format version");
+    if (read.value<std::uint32_t>() != realization_format_version)
+        read.fail("another format version");
     verify::Realization r;
     r.samples = read.vector<SystemSample>();
     r.profile = read.vector<ProfileRow>();

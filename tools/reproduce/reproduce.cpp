@@ -18,8 +18,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <iostream>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #ifndef GFDR_SOURCE_DIR
@@ -31,12 +31,20 @@ namespace {
 
 std::string provenance_json(const CampaignOptions& options) {
     const ScaleSizes s = sizes_for(options.scale);
-    nlohmann::json j{{"version", version_string()}, {"compiler", compiler_string()}, {"flags", compile_flags()},
-                     {"scale", to_string(options.scale)}, {"seed", options.seed}, {"particles", s.particles},
-                     {"width", s.width}, {"groups", s.groups}, {"stationary_realizations", s.stationary_realizations},
-                     {"step_realizations_per_sign", s.step_realizations}, {"relative_step", s.relative_step},
-                     {"small_step", s.small_step}, {"record_time_scales",
-                     static_cast<double>(s.segment_samples * s.segments) / s.samples_per_time_scale}};
+    nlohmann::json j{{"version", version_string()},
+                     {"compiler", compiler_string()},
+                     {"flags", compile_flags()},
+                     {"scale", to_string(options.scale)},
+                     {"seed", options.seed},
+                     {"particles", s.particles},
+                     {"width", s.width},
+                     {"groups", s.groups},
+                     {"stationary_realizations", s.stationary_realizations},
+                     {"step_realizations_per_sign", s.step_realizations},
+                     {"relative_step", s.relative_step},
+                     {"small_step", s.small_step},
+                     {"record_time_scales", static_cast<double>(s.segment_samples * s.segments) /
+                                                s.samples_per_time_scale}};
     return j.dump();
 }
 
@@ -46,15 +54,22 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
     md << "# Reproduction of Wakou & Isobe: " << to_string(options.scale) << " scale\n\n";
     if (options.scale == CampaignScale::preview)
         md << "PREVIEW: N = " << s.particles << ", L = " << s.width
-           << " (the paper's N_z = 50, hence its Lambda for each r, in a narrower column) with small ensembles ("
+           << " (the paper's N_z = 50, hence its Lambda for each r, in a narrower column) with "
+              "small ensembles ("
            << s.stationary_realizations << " stationary realizations, " << s.step_realizations
-           << " step realizations per sign). Disagreements here may be finite-size or statistical; the paper "
+           << " step realizations per sign). Disagreements here may be finite-size or statistical; "
+              "the paper "
               "scale decides.\n\n";
-    md << "Seed " << options.seed << ", version " << version_string() << ". Errors are standard errors from the spread over "
-       << s.groups << " independent groups of realizations (each group branches from its own state of one master "
-                      "trajectory, " << s.ladder_spacing << " c/g apart). Agreement: |ours - paper| < 3 errors for "
-                      "numbers; chi^2 p-value > 1e-3 for relations.\n\n";
-    md << "| figure | claim | paper | ours | error | agree | criterion |\n|---|---|---|---|---|---|---|\n";
+    md << "Seed " << options.seed << ", version " << version_string()
+       << ". Errors are standard errors from the spread over " << s.groups
+       << " independent groups of realizations (each group branches from its own state of one "
+          "master "
+          "trajectory, "
+       << s.ladder_spacing
+       << " c/g apart). Agreement: |ours - paper| < 3 errors for "
+          "numbers; chi^2 p-value > 1e-3 for relations.\n\n";
+    md << "| figure | claim | paper | ours | error | agree | criterion "
+          "|\n|---|---|---|---|---|---|---|\n";
     int agree = 0, total = 0;
     for (const FigureOutput& f : figures)
         for (const Claim& c : f.claims) {
@@ -62,21 +77,26 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
             std::snprintf(ours, sizeof ours, "%.4g", c.ours);
             std::snprintf(error, sizeof error, "%.2g", c.error);
             md << "| " << c.figure << " | " << c.claim << " | " << c.paper << " | " << ours << " | "
-               << (c.error > 0 ? error : "") << " | " << (c.agree ? "agree" : "**disagree**") << " | " << c.criterion
-               << " |\n";
+               << (c.error > 0 ? error : "") << " | " << (c.agree ? "agree" : "**disagree**")
+               << " | " << c.criterion << " |\n";
             agree += c.agree;
             ++total;
         }
     md << "\n" << agree << " of " << total << " claims agree.\n\n";
     md << "Figures: ";
-    for (const FigureOutput& f : figures) md << "[fig" << f.figure << "](fig" << f.figure << ".png) ";
-    md << "\n\nStationarity of each scene (two check windows, drift z-scores of K and Z): see scenes/*/base.json.\n";
+    for (const FigureOutput& f : figures)
+        md << "[fig" << f.figure << "](fig" << f.figure << ".png) ";
+    md << "\n\nStationarity of each scene (two check windows, drift z-scores of K and Z): see "
+          "scenes/*/base.json.\n";
     for (const SceneNeeds& n : campaign_needs(options.scale, options.figures)) {
         const BaseState b = read_base_state(options.out, n.name);
         char line[256];
-        std::snprintf(line, sizeof line, "- %s: c/g = %.1f, K = %.4g, Z = %.1f, drift z (K, Z) = (%.2f, %.2f), %s after %d check%s\n",
-                      n.name.c_str(), b.time_scale, b.kinetic, b.height, b.kinetic_drift_z, b.height_drift_z,
-                      b.stationary ? "stationary" : "NOT stationary", b.check_attempts, b.check_attempts > 1 ? "s" : "");
+        std::snprintf(line, sizeof line,
+                      "- %s: c/g = %.1f, K = %.4g, Z = %.1f, drift z (K, Z) = (%.2f, %.2f), %s "
+                      "after %d check%s\n",
+                      n.name.c_str(), b.time_scale, b.kinetic, b.height, b.kinetic_drift_z,
+                      b.height_drift_z, b.stationary ? "stationary" : "NOT stationary",
+                      b.check_attempts, b.check_attempts > 1 ? "s" : "");
         md << line;
     }
     return md.str();
@@ -87,11 +107,14 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     std::string scale = "preview", out = "reproduce_out";
     std::vector<int> figures;
     CampaignOptions options;
-    app.add_option("--scale", scale, "preview (< 30 min on 2 cores), paper, or tiny (seconds, for tests)")
+    app.add_option("--scale", scale,
+                   "preview (< 30 min on 2 cores), paper, or tiny (seconds, for tests)")
         ->check(CLI::IsMember({"preview", "paper", "tiny"}));
-    app.add_option("--figure", figures, "figure number 1..11 (repeatable; default all)")->check(CLI::Range(1, 11));
+    app.add_option("--figure", figures, "figure number 1..11 (repeatable; default all)")
+        ->check(CLI::Range(1, 11));
     app.add_option("--out", out, "campaign folder (resumes what is in it)");
-    app.add_option("--threads", options.threads, "OpenMP threads per process")->check(CLI::Range(1, 1024));
+    app.add_option("--threads", options.threads, "OpenMP threads per process")
+        ->check(CLI::Range(1, 1024));
     app.add_option("--seed", options.seed, "seed of every stream");
     bool no_plots = false;
     app.add_flag("--quiet", options.quiet, "no progress on stderr");
@@ -114,7 +137,8 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     try {
         std::filesystem::create_directories(out);
     } catch (const std::filesystem::filesystem_error& e) {
-        throw ConfigError("--out " + out + ": cannot create the campaign folder (" + e.code().message() + ")");
+        throw ConfigError("--out " + out + ": cannot create the campaign folder (" +
+                          e.code().message() + ")");
     }
     // A campaign folder belongs to one scale and seed: mixing would silently combine ensembles.
     const std::string stamp_path = out + "/campaign.json";
@@ -133,18 +157,25 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     if (!options.quiet && rank == 0) {
         const auto needs = campaign_needs(options.scale, figures);
         const ScaleSizes s = sizes_for(options.scale);
-        double time_scales = 0;
-        for (const SceneNeeds& n : needs)
-            time_scales += s.equilibration + 2 * s.check_window + (s.groups - 1) * s.ladder_spacing +
-                           n.stationary * (s.decorrelation + double(s.segment_samples * s.segments) / s.samples_per_time_scale) +
-                           2 * (n.steps + n.small_steps) * (s.decorrelation + s.integration + s.tail);
-        // Measured on the r = 0.99 column: ~0.4 CPU s per c/g at N = 5000 (2e5 events per N_z-disk
-        // column width and c/g); the cost scales with N at fixed N_z.
-        const double cpu_seconds = time_scales * 0.4 * s.particles / 5000.0;
+        double time_scales = 0, events = 0;
+        for (const SceneNeeds& n : needs) {
+            const double scene_time_scales =
+                s.equilibration + 2 * s.check_window + (s.groups - 1) * s.ladder_spacing +
+                n.stationary * (s.decorrelation +
+                                double(s.segment_samples * s.segments) / s.samples_per_time_scale) +
+                2 * (n.steps + n.small_steps) * (s.decorrelation + s.integration + s.tail);
+            time_scales += scene_time_scales;
+            events +=
+                scene_time_scales * s.particles *
+                guessed_events_per_time_scale(n.restitution, n.gravity, s.particles / s.width);
+        }
+        // ~3.5e6 events/s per thread on this machine's columns (preview run, 2026-12-15).
+        const double cpu_seconds = events / 3.5e6;
         std::fprintf(stderr,
-                     "[reproduce] %s scale: %zu scenes, %.3g c/g of simulated time in all, estimated %.2g CPU hours "
-                     "(%.2g h of wall time on %d threads x %d ranks)\n",
-                     scale.c_str(), needs.size(), time_scales, cpu_seconds / 3600,
+                     "[reproduce] %s scale: %zu scenes, %.3g c/g of simulated time, ~%.2g events, "
+                     "estimated %.2g CPU "
+                     "hours (%.2g h of wall time on %d threads x %d ranks)\n",
+                     scale.c_str(), needs.size(), time_scales, events, cpu_seconds / 3600,
                      cpu_seconds / 3600 / (options.threads * ranks), options.threads, ranks);
     }
     const CampaignTotals totals = run_campaign(options);
@@ -156,20 +187,31 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     for (const FigureOutput& f : outputs) {
         nlohmann::json data = f.data;
         data["provenance"] = nlohmann::json::parse(provenance);
-        write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json", data.dump(1) + "\n");
+        write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
+                              data.dump(1) + "\n");
         for (const Claim& c : f.claims)
-            claims.push_back({{"figure", c.figure}, {"claim", c.claim}, {"paper", c.paper}, {"ours", c.ours},
-                              {"error", c.error}, {"agree", c.agree}, {"criterion", c.criterion}});
+            claims.push_back({{"figure", c.figure},
+                              {"claim", c.claim},
+                              {"paper", c.paper},
+                              {"ours", c.ours},
+                              {"error", c.error},
+                              {"agree", c.agree},
+                              {"criterion", c.criterion}});
     }
     write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
     write_file_atomically(out + "/figures/REPORT.md", report(options, outputs));
     // Timings apart from the results, which must not depend on them.
-    write_file_atomically(out + "/timings.json",
-                          nlohmann::json{{"wall_seconds", totals.wall_seconds}, {"events_this_run", totals.events},
-                                         {"tasks_run", totals.tasks_run}, {"tasks_skipped", totals.tasks_skipped},
-                                         {"threads", options.threads}, {"ranks", ranks},
-                                         {"events_per_second", totals.events / std::max(totals.wall_seconds, 1e-9)}}
-                                  .dump(1) + "\n");
+    write_file_atomically(
+        out + "/timings.json",
+        nlohmann::json{{"wall_seconds", totals.wall_seconds},
+                       {"events_this_run", totals.events},
+                       {"tasks_run", totals.tasks_run},
+                       {"tasks_skipped", totals.tasks_skipped},
+                       {"threads", options.threads},
+                       {"ranks", ranks},
+                       {"events_per_second", totals.events / std::max(totals.wall_seconds, 1e-9)}}
+                .dump(1) +
+            "\n");
     if (!no_plots) {
         const std::string command = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
                                     "/tools/reproduce/plot_figures.py '" + out + "/figures'";
@@ -179,8 +221,11 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
         }
     }
     if (!options.quiet)
-        std::fprintf(stderr, "[reproduce] done: %.3g events in %.0f s (%d tasks run, %d found done); %s/figures/REPORT.md\n",
-                     totals.events, totals.wall_seconds, totals.tasks_run, totals.tasks_skipped, out.c_str());
+        std::fprintf(stderr,
+                     "[reproduce] done: %.3g events in %.0f s (%d tasks run, %d found done); "
+                     "%s/figures/REPORT.md\n",
+                     totals.events, totals.wall_seconds, totals.tasks_run, totals.tasks_skipped,
+                     out.c_str());
     return 0;
 }
 

@@ -11,8 +11,8 @@ namespace {
 // stationary runs, 0 for V_z), so removing the part of Z(t) linear in them, with coefficients
 // fitted by least squares across realizations at each t, leaves the mean unchanged and
 // shrinks the variance by the fraction the controls explain.
-void remove_initial_fluctuation(std::vector<std::vector<double>>& heights, const std::vector<double>& velocity0,
-                                double stationary_height) {
+void remove_initial_fluctuation(std::vector<std::vector<double>>& heights,
+                                const std::vector<double>& velocity0, double stationary_height) {
     const std::size_t realizations = heights.size();
     std::size_t length = heights[0].size();
     for (const auto& h : heights) length = std::min(length, h.size());
@@ -74,7 +74,8 @@ std::vector<std::vector<double>> concatenate_groups(const std::vector<std::vecto
     return grouped;
 }
 
-std::vector<std::vector<double>> group_means(const std::vector<std::vector<double>>& series, std::size_t groups) {
+std::vector<std::vector<double>> group_means(const std::vector<std::vector<double>>& series,
+                                             std::size_t groups) {
     if (groups == 0 || groups >= series.size()) return series;
     std::size_t length = series[0].size();
     for (const auto& s : series) length = std::min(length, s.size());
@@ -82,7 +83,8 @@ std::vector<std::vector<double>> group_means(const std::vector<std::vector<doubl
     std::vector<double> members(groups, 0.0);
     for (std::size_t r = 0; r < series.size(); ++r) members[r % groups] += 1.0;
     for (std::size_t r = 0; r < series.size(); ++r)
-        for (std::size_t t = 0; t < length; ++t) means[r % groups][t] += series[r][t] / members[r % groups];
+        for (std::size_t t = 0; t < length; ++t)
+            means[r % groups][t] += series[r][t] / members[r % groups];
     return means;
 }
 
@@ -120,7 +122,8 @@ StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Re
     spectrum_options.segment_length = segment_length;
     spectrum_options.window = analysis::SpectralWindow::hann;
     spectrum_options.keep_per_realization = true;
-    m.spectrum = analysis::estimate_power_spectrum(concatenate_groups(heights, groups), spectrum_options);
+    m.spectrum =
+        analysis::estimate_power_spectrum(concatenate_groups(heights, groups), spectrum_options);
     m.effective_temperature = group_means(temperature, groups);
     m.kinetic = mean_error(group_means(kinetic, groups));
     m.temperature = mean_error(m.effective_temperature);
@@ -128,13 +131,15 @@ StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Re
     return m;
 }
 
-StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& start, int realizations,
-                                         double decorrelation, std::size_t segment_length, int segments,
+StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& start,
+                                         int realizations, double decorrelation,
+                                         std::size_t segment_length, int segments,
                                          const CaseOptions& options, const std::string& label) {
-    const double record = scene.sample_interval * static_cast<double>(segment_length * segments - 1);
+    const double record =
+        scene.sample_interval * static_cast<double>(segment_length * segments - 1);
     EnsemblePlan plan{scene, realizations, decorrelation, record, false, 0, 0.25, options.threads};
-    const auto runs =
-        run_ensemble(plan, start, [&](int d, int t) { report_progress(options, label + " stationary", d, t); });
+    const auto runs = run_ensemble(
+        plan, start, [&](int d, int t) { report_progress(options, label + " stationary", d, t); });
     return reduce_stationary(scene, runs, segment_length);
 }
 
@@ -146,13 +151,15 @@ Scene stepped_scene(const Scene& scene, double relative_step, double sign) {
     return stepped;
 }
 
-ResponseMeasurement reduce_response(const Scene& scene, double relative_step, const std::vector<Realization>& plus,
+ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
+                                    const std::vector<Realization>& plus,
                                     const std::vector<Realization>& minus, double integration_time,
                                     const analysis::FrequencyGrid& grid, double stationary_height,
                                     std::size_t groups, bool scaling) {
     ResponseMeasurement m;
     m.realizations = static_cast<int>(plus.size());
-    const auto integration_samples = static_cast<std::size_t>(integration_time / scene.sample_interval + 0.5);
+    const auto integration_samples =
+        static_cast<std::size_t>(integration_time / scene.sample_interval + 0.5);
     for (const double sign : {+1.0, -1.0}) {
         const std::vector<Realization>& runs = sign > 0 ? plus : minus;
         std::vector<std::vector<double>> heights;
@@ -177,8 +184,9 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step, co
         taper_window(heights, integration_samples);
         const auto means = group_means(heights, groups);
         (sign > 0 ? m.plus : m.minus) =
-            scaling ? analysis::linear_response_by_scaling(means, grid, response_options, scene.gravity)
-                    : analysis::step_response_spectrum(means, grid, response_options);
+            scaling
+                ? analysis::linear_response_by_scaling(means, grid, response_options, scene.gravity)
+                : analysis::step_response_spectrum(means, grid, response_options);
     }
     m.response = m.plus;
     for (std::size_t k = 0; k < grid.count; ++k) {
@@ -191,21 +199,27 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step, co
     return m;
 }
 
-ResponseMeasurement measure_response(const Scene& scene, const EngineState& start, double relative_step,
-                                     int realizations, double decorrelation, double integration_time,
-                                     double tail_time, const analysis::FrequencyGrid& grid,
-                                     double stationary_height, const CaseOptions& options,
-                                     const std::string& label) {
+ResponseMeasurement measure_response(const Scene& scene, const EngineState& start,
+                                     double relative_step, int realizations, double decorrelation,
+                                     double integration_time, double tail_time,
+                                     const analysis::FrequencyGrid& grid, double stationary_height,
+                                     const CaseOptions& options, const std::string& label) {
     std::vector<Realization> runs[2];
     for (const double sign : {+1.0, -1.0}) {
-        EnsemblePlan plan{stepped_scene(scene, relative_step, sign), realizations, decorrelation,
-                          integration_time + tail_time, false, 0, 0.25, options.threads};
+        EnsemblePlan plan{stepped_scene(scene, relative_step, sign),
+                          realizations,
+                          decorrelation,
+                          integration_time + tail_time,
+                          false,
+                          0,
+                          0.25,
+                          options.threads};
         runs[sign > 0 ? 0 : 1] = run_ensemble(plan, start, [&](int d, int t) {
             report_progress(options, label + (sign > 0 ? " +dg steps" : " -dg steps"), d, t);
         });
     }
-    ResponseMeasurement m = reduce_response(scene, relative_step, runs[0], runs[1], integration_time, grid,
-                                            stationary_height);
+    ResponseMeasurement m = reduce_response(scene, relative_step, runs[0], runs[1],
+                                            integration_time, grid, stationary_height);
     m.realizations = realizations;
     return m;
 }

@@ -4,16 +4,16 @@
 
 #include "../cases.hpp"
 #include "../ensemble.hpp"
-#include "statistics_helpers.hpp"
 #include "spectrum.hpp"
+#include "statistics_helpers.hpp"
 #include "step_response.hpp"
 
 namespace gfdr::verify {
 
 struct StationaryMeasurement {
-    analysis::SpectrumEstimate spectrum;         // of Z (per realization kept)
-    std::vector<double> effective_temperature;   // M <V_z^2> per realization
-    MeanError kinetic, temperature, height;      // K, T_eff, Z over realizations
+    analysis::SpectrumEstimate spectrum;       // of Z (per realization kept)
+    std::vector<double> effective_temperature; // M <V_z^2> per realization
+    MeanError kinetic, temperature, height;    // K, T_eff, Z over realizations
     double events = 0.0;
 };
 
@@ -25,7 +25,8 @@ struct StationaryMeasurement {
 std::vector<std::vector<double>> concatenate_groups(const std::vector<std::vector<double>>& series,
                                                     std::size_t groups);
 // Each group's element-wise mean series (for estimators linear in the data).
-std::vector<std::vector<double>> group_means(const std::vector<std::vector<double>>& series, std::size_t groups);
+std::vector<std::vector<double>> group_means(const std::vector<std::vector<double>>& series,
+                                             std::size_t groups);
 // Each group's mean of one number per realization.
 std::vector<double> group_means(const std::vector<double>& values, std::size_t groups);
 
@@ -35,15 +36,16 @@ StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Re
                                         std::size_t segment_length, std::size_t groups = 0);
 
 // `segments` Hann segments of `segment_length` samples per realization.
-StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& start, int realizations,
-                                         double decorrelation, std::size_t segment_length, int segments,
+StationaryMeasurement measure_stationary(const Scene& scene, const EngineState& start,
+                                         int realizations, double decorrelation,
+                                         std::size_t segment_length, int segments,
                                          const CaseOptions& options, const std::string& label);
 
 struct ResponseMeasurement {
-    analysis::FrequencyResponse response; // chi(omega; g), Delta g -> 0 estimate
+    analysis::FrequencyResponse response;    // chi(omega; g), Delta g -> 0 estimate
     analysis::FrequencyResponse plus, minus; // from +dg and -dg steps separately (scaled)
     analysis::MeanRelaxation relaxation_plus, relaxation_minus; // <Z>_t - Z_inf after the step
-    int realizations = 0;                  // per sign
+    int realizations = 0;                                       // per sign
     double events = 0.0;
 };
 
@@ -52,7 +54,8 @@ Scene stepped_scene(const Scene& scene, double relative_step, double sign);
 
 // chi(omega; g) from recorded step realizations of both signs (see measure_response); with
 // scaling = false, chi(omega; g, g + dg) of Eq. (chideltag) itself, without the scaling relation.
-ResponseMeasurement reduce_response(const Scene& scene, double relative_step, const std::vector<Realization>& plus,
+ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
+                                    const std::vector<Realization>& plus,
                                     const std::vector<Realization>& minus, double integration_time,
                                     const analysis::FrequencyGrid& grid, double stationary_height,
                                     std::size_t groups = 0, bool scaling = true);
@@ -62,10 +65,10 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step, co
 // first-order nonlinearity in dg (their half-difference measures it). The free relaxation of
 // each realization's initial fluctuation is removed by control variates (fdr_measurement.cpp),
 // which needs the stationary mean height.
-ResponseMeasurement measure_response(const Scene& scene, const EngineState& start, double relative_step,
-                                     int realizations, double decorrelation, double integration_time,
-                                     double tail_time, const analysis::FrequencyGrid& grid,
-                                     double stationary_height, const CaseOptions& options,
-                                     const std::string& label);
+ResponseMeasurement measure_response(const Scene& scene, const EngineState& start,
+                                     double relative_step, int realizations, double decorrelation,
+                                     double integration_time, double tail_time,
+                                     const analysis::FrequencyGrid& grid, double stationary_height,
+                                     const CaseOptions& options, const std::string& label);
 
 } // namespace gfdr::verify
