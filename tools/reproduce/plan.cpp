@@ -1,5 +1,7 @@
 #include "plan.hpp"
 
+#include "column_scenes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -146,16 +148,9 @@ std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<in
 }
 
 Scene campaign_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed) {
-    Scene scene;
-    scene.source = "<reproduce " + needs.name + ">";
-    scene.particles = sizes.particles;
-    scene.width = sizes.width;
-    scene.gravity = needs.gravity;
-    scene.restitution = needs.restitution;
-    scene.duration = 1.0;
-    scene.sample_interval = 1.0;
+    Scene scene = verify::column_scene("reproduce " + needs.name, sizes.particles, sizes.width,
+                                       needs.gravity, needs.restitution, seed);
     scene.profile_bin_width = 5.0;
-    scene.seed = seed;
     return scene;
 }
 

@@ -32,7 +32,8 @@ def draw(path):
     panels = figure["panels"]
     columns = min(len(panels), 3)
     rows = (len(panels) + columns - 1) // columns
-    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 3.8 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, columns, figsize=(max(5 * columns, 7.5), 3.8 * rows + 0.4),
+                             squeeze=False)
     for ax, p in zip(axes.flat, panels):
         for s in p["series"]:
             draw_series(ax, s)
@@ -50,7 +51,7 @@ def draw(path):
     title = f"Fig. {figure['figure']}: {figure['title']}"
     if scale != "paper":
         title += f"  [{scale.upper()} scale]"
-    fig.suptitle(title)
+    fig.suptitle(title, fontsize=11)
     fig.tight_layout()
     fig.savefig(path.with_suffix(".png"), dpi=110)
     plt.close(fig)
