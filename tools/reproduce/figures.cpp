@@ -226,9 +226,11 @@ FigureOutput figure1(Campaign& campaign) {
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.scene(r, 1e-3);
         const Realization& last = d.runs["rung"].back();
-        panels.push_back(
-            panel("snapshot, " + label_r(r), "x [sigma]", "z [sigma]",
-                  json::array({series("disks", "disks", last.snapshot_x, last.snapshot_z)})));
+        // The engine keeps x unwrapped between cell crossings: fold it into the periodic strip.
+        std::vector<double> x;
+        for (double xi : last.snapshot_x) x.push_back(xi - d.scene.width * std::floor(xi / d.scene.width));
+        panels.push_back(panel("snapshot, " + label_r(r), "x [sigma]", "z [sigma]",
+                               json::array({series("disks", "disks", x, last.snapshot_z)})));
     }
     json profiles = json::array();
     for (double r : {0.999, 0.992}) {

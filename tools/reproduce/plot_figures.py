@@ -17,8 +17,10 @@ def draw_series(ax, s):
     x, y, err = s["x"], s["y"], s.get("yerr")
     style = s["style"]
     if style == "disks":
-        ax.scatter(x, y, s=0.3, color="k", marker=".", linewidths=0)
-        ax.set_aspect("equal", adjustable="datalim")
+        # Disk centres; x is stretched to the column's width (a true aspect ratio would make
+        # a narrow column a line).
+        ax.scatter(x, y, s=0.5, color="k", marker=".", linewidths=0)
+        ax.set_xlim(min(x), max(x))
     elif style in ("line", "dashed"):
         ax.plot(x, y, "-" if style == "line" else "--", label=s["label"], lw=1.5)
     elif err is not None:
