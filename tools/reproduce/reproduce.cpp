@@ -14,6 +14,7 @@
 #include <mpi.h>
 #endif
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -60,7 +61,16 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
            << " step realizations per sign). Disagreements here may be finite-size or statistical; "
               "the paper "
               "scale decides.\n\n";
-    md << "Seed " << options.seed << ", version " << version_string()
+    std::string versions = version_string();
+    if (std::ifstream in(options.out + "/versions.json"); in) {
+        const auto list = nlohmann::json::parse(in, nullptr, false);
+        if (list.is_array() && !list.empty()) {
+            versions.clear();
+            for (const auto& v : list)
+                versions += (versions.empty() ? "" : ", ") + v.get<std::string>();
+        }
+    }
+    md << "Seed " << options.seed << ", written by version(s) " << versions
        << ". Errors are standard errors from the spread over " << s.groups
        << " independent groups of realizations (each group branches from its own state of one "
           "master "
@@ -153,7 +163,18 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
         }
     }
     barrier();
-    if (rank == 0) write_file_atomically(stamp_path, stamp.dump() + "\n");
+    if (rank == 0) {
+        write_file_atomically(stamp_path, stamp.dump() + "\n");
+        // A campaign resumed by another build mixes that build's realizations in: keep the list.
+        const std::string versions_path = out + "/versions.json";
+        nlohmann::json versions = nlohmann::json::array();
+        if (std::ifstream in(versions_path); in)
+            versions = nlohmann::json::parse(in, nullptr, false);
+        if (!versions.is_array()) versions = nlohmann::json::array();
+        if (std::find(versions.begin(), versions.end(), version_string()) == versions.end())
+            versions.push_back(version_string());
+        write_file_atomically(versions_path, versions.dump() + "\n");
+    }
     if (!options.quiet && rank == 0) {
         const auto needs = campaign_needs(options.scale, figures);
         const ScaleSizes s = sizes_for(options.scale);
