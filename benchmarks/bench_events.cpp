@@ -4,7 +4,7 @@
 //  - closed elastic boxes (g = 0, N = 5000) at area fractions 0.05, 0.2, 0.5, 0.7;
 //  - square closed boxes at area fraction 0.5 and 0.2 with N = 1e3 .. 1e6 (cost per event
 //    against N: cache effects);
-//  - the cell-size variants (numerics.cell_size = 1, 1.5, 2) and the heap queue.
+//  - the cell-size variants (numerics.cell_size = automatic, 1, 1.5, 2) and the heap queue.
 // Each benchmark builds its engine, warms up (excluded from timing), then each iteration
 // advances the simulated clock by a fixed interval.
 //   bench_events --benchmark_format=json --benchmark_repetitions=5
@@ -36,7 +36,7 @@ struct Case {
     std::string stationary; // file in GFDR_STATIONARY_DIR: start from these disks
     double warmup = 0.0;    // simulated time before timing starts
     double interval = 1.0;  // simulated time per iteration
-    double cell_size = 1.0;
+    double cell_size = 1.0; // 0: automatic
     gfdr::QueueKind queue = gfdr::QueueKind::calendar;
 };
 
@@ -108,8 +108,9 @@ std::string number(double v) {
 
 std::vector<Case> all_cases() {
     std::vector<Case> cases;
-    for (const double cell : {1.0, 1.5, 2.0}) {
-        const std::string suffix = "/cell:" + number(cell);
+    // cell 0: numerics.cell_size = 0, the automatic choice (scene.hpp, cell_size_for).
+    for (const double cell : {0.0, 1.0, 1.5, 2.0}) {
+        const std::string suffix = cell == 0.0 ? "/cell:auto" : "/cell:" + number(cell);
         // 20 time units after the start from the stationary state: any transient of the
         // restart (fresh wall streams, events predicted afresh) is gone.
         cases.push_back({"paper_r1_g1e-2" + suffix, "paper_r1_g1e-2.toml", false,
@@ -121,6 +122,12 @@ std::vector<Case> all_cases() {
             cases.push_back({std::string("box_phi") + phi + suffix,
                              std::string("box_phi") + phi + ".toml", false, "", 20.0, interval,
                              cell});
+        // Between the dilute and the dense shipped boxes: where the faster cell size changes
+        // (the rule of cell_size_for in scene.cpp).
+        for (const auto& [phi, interval] :
+             std::vector<std::pair<double, double>>{{0.1, 1.5}, {0.15, 1.0}})
+            cases.push_back({"box_phi" + number(phi) + suffix, closed_box(5000, phi, 100.0), true,
+                             "", 20.0, interval, cell});
     }
     // The closed box at the mean density of the paper's r = 0.99 column in its stationary
     // state: the area fraction of the 1-sigma layer each disk is in, averaged over the disks,

@@ -30,7 +30,8 @@ double automatic_grid_height(const Scene& scene) {
     if (scene.top_wall_height) return *scene.top_wall_height;
     const double band = initial_band_top(scene);
     const double scale = scene.wall_temperature / std::max(scene.gravity, 1e-300);
-    const double cap = 4.0e6 / std::floor(scene.width / scene.cell_size) * scene.cell_size;
+    const double cell_size = cell_size_for(scene);
+    const double cap = 4.0e6 / std::floor(scene.width / cell_size) * cell_size;
     return std::min(band + 12.0 * scale, std::max(band, cap));
 }
 
@@ -43,7 +44,7 @@ Engine::Engine(const Scene& scene, EngineOptions options, int)
     if (scene.gravity_step) step_time_ = scene.gravity_step->time;
     const double grid_height =
         scene.grid_height > 0.0 ? scene.grid_height : automatic_grid_height(scene);
-    grid_.reset(scene.width, scene.cell_size, grid_height,
+    grid_.reset(scene.width, cell_size_for(scene), grid_height,
                 static_cast<std::uint32_t>(scene.particles));
 }
 

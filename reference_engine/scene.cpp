@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -53,21 +54,27 @@ class SceneReader {
     }
 
     // A finite number in [low, high] (open ends where asked).
+    // `valid` replaces the range in messages where the valid set is not one interval.
     void number(const std::string& table, const std::string& key, double& target, double low,
-                double high, bool low_open = false, bool high_open = false) {
+                double high, bool low_open = false, bool high_open = false,
+                const char* valid = nullptr) {
         const toml::node* node = find(table, key);
         if (!node) return;
         const std::string field = table + "." + key;
         std::optional<double> value = node->value<double>();
         if (!value || node->is_boolean() || node->is_string()) {
-            fail(field, describe(*node), "expected a number" + range_text(low, high, low_open, high_open));
+            fail(field, describe(*node),
+                 "expected a number" + (valid ? " " + std::string(valid)
+                                              : range_text(low, high, low_open, high_open)));
             return;
         }
         const double v = *value;
         const bool below = low_open ? !(v > low) : !(v >= low);
         const bool above = high_open ? !(v < high) : !(v <= high);
         if (!std::isfinite(v) || below || above) {
-            fail(field, format_number(v), "valid range" + range_text(low, high, low_open, high_open));
+            fail(field, format_number(v),
+                 "valid range" + (valid ? " " + std::string(valid)
+                                        : range_text(low, high, low_open, high_open)));
             return;
         }
         target = v;
@@ -182,6 +189,57 @@ double initial_band_top(const Scene& scene) {
     return 0.5 + scene.particles * disk_area / (scene.width * scene.initial_area_fraction);
 }
 
+namespace {
+
+// Henderson, Mol. Phys. 30, 971 (1975): p = n k_B T (1 + phi^2/8)/(1 - phi)^2, n = 4 phi/pi.
+double hard_disk_pressure(double area_fraction, double temperature) {
+    const double phi = area_fraction;
+    return 4.0 / std::numbers::pi * phi * temperature * (1.0 + phi * phi / 8.0) /
+           ((1.0 - phi) * (1.0 - phi));
+}
+
+// Hydrostatic column (dp = -n m g dz, m = 1) of N/L disks per unit width: the wall carries
+// p0 = N g / L, and the disk-weighted mean of phi is (1/p0) * integral of phi dp over [0, p0]
+// = phi0 - (1/p0) * integral of p(phi) dphi over [0, phi0], phi0 the area fraction at the wall.
+double column_mean_area_fraction(const Scene& scene) {
+    const double wall_pressure = scene.particles * scene.gravity / scene.width;
+    double low = 0.0, high = 0.9; // p(phi) is increasing; the fluid stays below 0.9
+    for (int step = 0; step < 60; ++step) {
+        const double middle = 0.5 * (low + high);
+        (hard_disk_pressure(middle, scene.wall_temperature) < wall_pressure ? low : high) = middle;
+    }
+    const double wall_fraction = low;
+    constexpr int intervals = 64; // Simpson's rule: p(phi) is smooth below 0.9
+    const double h = wall_fraction / intervals;
+    double integral = 0.0;
+    for (int k = 0; k <= intervals; ++k) {
+        const double weight = (k == 0 || k == intervals) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+        integral += weight * hard_disk_pressure(k * h, scene.wall_temperature);
+    }
+    integral *= h / 3.0;
+    return wall_fraction - integral / wall_pressure;
+}
+
+} // namespace
+
+double expected_area_fraction(const Scene& scene) {
+    const double disk_area = std::numbers::pi / 4.0;
+    const double box = scene.top_wall_height
+                           ? scene.particles * disk_area / (scene.width * *scene.top_wall_height)
+                           : 0.0;
+    // Gravity only packs a closed box more: take the denser of the two.
+    return scene.gravity > 0.0 ? std::max(box, column_mean_area_fraction(scene)) : box;
+}
+
+double cell_size_for(const Scene& scene) {
+    if (scene.cell_size > 0.0) return scene.cell_size;
+    // Inelastic scenes get 1: they cool and pack below their elastic estimate (the paper's
+    // r = 0.99 column: mean area fraction 0.34, fastest with cells of 1 sigma).
+    const bool dilute =
+        scene.restitution == 1.0 && expected_area_fraction(scene) < automatic_cell_threshold;
+    return dilute && scene.width >= 4.0 * 1.5 ? 1.5 : 1.0;
+}
+
 Scene parse_scene(const std::string& toml_text, const std::string& source,
                   const std::vector<SceneOverride>& overrides) {
     toml::table root;
@@ -244,7 +302,12 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     read.integer("collapse", "watchdog_collisions", scene.watchdog_collisions, 10,
                  1'000'000'000'000);
 
-    read.number("numerics", "cell_size", scene.cell_size, 1.0, 1e6);
+    read.number("numerics", "cell_size", scene.cell_size, 0.0, 1e6, false, false,
+                "0 (automatic) or [1, 1e6]");
+    if (scene.cell_size > 0.0 && scene.cell_size < 1.0)
+        read.fail("numerics.cell_size", format_number(scene.cell_size),
+                  "valid range 0 (automatic) or [1, 1e6]: a cell narrower than a disk "
+                  "would miss contacts");
     read.number("numerics", "grid_height", scene.grid_height, 0.0, 1e9);
     read.reject_unknown_keys();
 
@@ -262,18 +325,20 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     if (scene.gravity == 0.0 && !scene.top_wall_height)
         read.fail("system.gravity", "0", "g = 0 needs a top wall (system.top_wall_height), "
                                          "or the disks fly away: valid range (0, 1e3]");
-    if (scene.width < 4.0 * scene.cell_size)
-        read.fail("system.width", format_number(scene.width),
-                  "the cell list needs at least 4 cells across: valid range [4 * numerics.cell_size = " +
-                      format_number(4.0 * scene.cell_size) + ", 1e7]");
+    const double cell_size = cell_size_for(scene); // the automatic size always fits
+    if (scene.width < 4.0 * cell_size)
+        read.fail(
+            "system.width", format_number(scene.width),
+            "the cell list needs at least 4 cells across: valid range [4 * numerics.cell_size = " +
+                format_number(4.0 * cell_size) + ", 1e7]");
     if (scene.duration / scene.sample_interval > 1e8)
         read.fail("run.sample_interval", format_number(scene.sample_interval),
                   "at most 1e8 samples per run: valid range [run.duration / 1e8 = " +
                       format_number(scene.duration / 1e8) + ", run.duration]");
-    if (scene.grid_height / scene.cell_size * (scene.width / scene.cell_size) > 1e8)
+    if (scene.grid_height / cell_size * (scene.width / cell_size) > 1e8)
         read.fail("numerics.grid_height", format_number(scene.grid_height),
                   "at most 1e8 cells: valid range [0, " +
-                      format_number(1e8 * scene.cell_size * scene.cell_size / scene.width) + "]");
+                      format_number(1e8 * cell_size * cell_size / scene.width) + "]");
     if (scene.sample_interval > scene.duration)
         read.fail("run.sample_interval", format_number(scene.sample_interval),
                   "valid range (0, run.duration = " + format_number(scene.duration) + "]");

@@ -54,7 +54,7 @@ struct Scene {
     std::int64_t watchdog_collisions = 100000;
 
     // [numerics]
-    double cell_size = 1.0;   // minimum cell edge (>= sigma)
+    double cell_size = 0.0;   // minimum cell edge (>= sigma); 0: automatic (cell_size_for)
     double grid_height = 0.0; // top of the cell grid; 0: automatic. The top row is unbounded.
 };
 
@@ -75,5 +75,16 @@ std::string scene_to_toml(const Scene& scene);
 
 // Height up to which the initial band extends (open top), or the box (top wall).
 double initial_band_top(const Scene& scene);
+
+// The disk-weighted mean area fraction the scene is expected to reach: N pi/4 / (L H) in a
+// closed box; in a column, the hydrostatic equilibrium column at the wall temperature
+// (Henderson's equation of state). Inelastic columns are colder, so denser, than this.
+double expected_area_fraction(const Scene& scene);
+
+// The cell edge the engine uses: numerics.cell_size, or when it is 0 the measured fastest
+// (benchmarks/README.md): 1.5 sigma where the gas is dilute (an elastic scene whose expected
+// area fraction is below automatic_cell_threshold, and at least 6 sigma wide), else 1 sigma.
+inline constexpr double automatic_cell_threshold = 0.1;
+double cell_size_for(const Scene& scene);
 
 } // namespace gfdr

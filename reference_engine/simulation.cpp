@@ -45,7 +45,8 @@ nlohmann::json scene_json(const Scene& scene) {
     j["tc_model_time"] = scene.tc_model_time;
     j["watchdog_interval"] = scene.watchdog_interval;
     j["watchdog_collisions"] = scene.watchdog_collisions;
-    j["cell_size"] = scene.cell_size;
+    j["cell_size"] = cell_size_for(scene);
+    j["cell_size_automatic"] = scene.cell_size == 0.0;
     j["grid_height"] = scene.grid_height;
     return j;
 }

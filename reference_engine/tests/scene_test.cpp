@@ -61,6 +61,51 @@ TEST(Scene, TooNarrowForCellList) {
     expect_error(good, {"system.width", "3", "[4, 10000000]"}, {{"system.width", "3.0"}});
     expect_error(good, {"system.width", "8", "4 cells"}, {{"system.width", "8.0"}, {"numerics.cell_size", "2.5"}});
 }
+TEST(Scene, CellSizeZeroOrAtLeastOneDisk) {
+    for (const char* bad : {"0.5", "-1.5"})
+        expect_error(good, {"numerics.cell_size", bad, "0 (automatic) or [1, 1e6]"},
+                     {{"numerics.cell_size", bad}});
+    expect_error(good, {"numerics.cell_size", "\"big\"", "0 (automatic) or [1, 1e6]"},
+                 {{"numerics.cell_size", "\"big\""}});
+}
+
+// The automatic cell size (numerics.cell_size = 0, the default) follows the rule measured in
+// benchmarks/README.md; explicit sizes are kept.
+TEST(Scene, AutomaticCellSize) {
+    auto parse = [](const std::string& text, std::vector<SceneOverride> overrides = {}) {
+        return parse_scene(text, "auto.toml", overrides);
+    };
+    const std::string box = "[system]\nparticles = 5000\nwidth = 100.0\ngravity = 0.0\n"
+                            "bottom_wall = \"elastic\"\n[run]\nduration = 1.0\n";
+    const Scene dilute_box = parse(box, {{"system.top_wall_height", "785.3981633974483"}});
+    EXPECT_EQ(dilute_box.cell_size, 0.0);
+    EXPECT_NEAR(expected_area_fraction(dilute_box), 0.05, 1e-12);
+    EXPECT_EQ(cell_size_for(dilute_box), 1.5);
+    EXPECT_EQ(cell_size_for(parse(box, {{"system.top_wall_height", "78.53981633974483"}})), 1.0);
+    EXPECT_EQ(cell_size_for(parse(box, {{"system.top_wall_height", "785.3981633974483"},
+                                        {"numerics.cell_size", "2.0"}})),
+              2.0);
+
+    // The paper's r = 1 column: measured mean area fraction 0.142 (benchmarks/README.md),
+    // fastest with cells of 1 sigma.
+    const std::string column = "[system]\nparticles = 5000\nwidth = 100.0\ngravity = 0.01\n"
+                               "[run]\nduration = 1.0\n";
+    EXPECT_NEAR(expected_area_fraction(parse(column)), 0.142, 0.01);
+    EXPECT_EQ(cell_size_for(parse(column)), 1.0);
+    EXPECT_EQ(cell_size_for(parse(column, {{"system.gravity", "0.001"}})), 1.5);
+    EXPECT_EQ(
+        cell_size_for(parse(column, {{"system.gravity", "0.001"}, {"system.restitution", "0.99"}})),
+        1.0);
+    // Dilute, but 4 cells of 1.5 do not fit across.
+    const Scene narrow = parse(column, {{"system.width", "5.0"}, {"system.particles", "50"}});
+    EXPECT_LT(expected_area_fraction(narrow), automatic_cell_threshold);
+    EXPECT_EQ(cell_size_for(narrow), 1.0);
+
+    // scene_to_toml keeps "automatic" (0), not the size it resolves to.
+    const Scene back = parse(scene_to_toml(parse(column)));
+    EXPECT_EQ(back.cell_size, 0.0);
+}
+
 TEST(Scene, ZeroGravityNeedsTopWall) {
     expect_error(good, {"system.gravity", "top wall"}, {{"system.gravity", "0.0"}});
 }
