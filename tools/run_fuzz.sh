@@ -11,20 +11,10 @@
 # Prints one summary line; exits with ctest's status.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-start=$SECONDS
 build_dir=${GFDR_FUZZ_BUILD_DIR:-build/fuzz}
 seconds=${GFDR_FUZZ_SECONDS:-30}
-stage="install_deps"
-result=""
-log=$(mktemp)
-# shellcheck disable=SC2317 # called by the EXIT trap
-summary() {
-  local status=$?
-  rm -f "$log"
-  [ -z "$result" ] && result="failed during ${stage}"
-  echo "run_fuzz: ${result}; total $((SECONDS - start)) s, exit ${status}"
-}
-trap summary EXIT
+# shellcheck source=tools/job_summary.sh
+source tools/job_summary.sh run_fuzz
 
 bash tools/install_deps.sh
 
