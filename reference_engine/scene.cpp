@@ -2,6 +2,7 @@
 #include "scene.hpp"
 
 #include "errors.hpp"
+#include "henderson_eos.hpp"
 
 #include <toml++/toml.h>
 
@@ -191,11 +192,10 @@ double initial_band_top(const Scene& scene) {
 
 namespace {
 
-// Henderson, Mol. Phys. 30, 971 (1975): p = n k_B T (1 + phi^2/8)/(1 - phi)^2, n = 4 phi/pi.
+// p = n k_B T Z(phi), n = 4 phi/pi.
 double hard_disk_pressure(double area_fraction, double temperature) {
-    const double phi = area_fraction;
-    return 4.0 / std::numbers::pi * phi * temperature * (1.0 + phi * phi / 8.0) /
-           ((1.0 - phi) * (1.0 - phi));
+    return 4.0 / std::numbers::pi * area_fraction * temperature *
+           henderson_compressibility(area_fraction);
 }
 
 // Hydrostatic column (dp = -n m g dz, m = 1) of N/L disks per unit width: the wall carries

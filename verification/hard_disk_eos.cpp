@@ -5,10 +5,6 @@
 
 namespace gfdr::verify {
 
-double henderson_compressibility(double phi) {
-    return (1.0 + phi * phi / 8.0) / ((1.0 - phi) * (1.0 - phi));
-}
-
 double hydrostatic_potential(double phi) {
     return std::log(phi) + 1.125 * phi / (1.0 - phi) - 0.875 * std::log1p(-phi) +
            henderson_compressibility(phi);
@@ -53,7 +49,8 @@ std::vector<double> hydrostatic_bin_density(double disks_per_width, double tempe
         const double top = 0.5 + 60.0 * scale;
         const int pieces = 120;
         for (int k = 0; k < pieces; ++k) {
-            const double a = 0.5 + (top - 0.5) * k / pieces, b = 0.5 + (top - 0.5) * (k + 1) / pieces;
+            const double a = 0.5 + (top - 0.5) * k / pieces,
+                         b = 0.5 + (top - 0.5) * (k + 1) / pieces;
             sum += integrate_density(constant, beta_mg, a, b, ideal_gas);
         }
         return sum;

@@ -1,9 +1,7 @@
 // Hard-disk fluid equation of state and the hydrostatic (local-density) profile of a column.
 //
-// Henderson, Mol. Phys. 30, 971 (1975): Z = p/(n k_B T) = (1 + phi^2/8)/(1 - phi)^2, phi the
-// area fraction. Compared with the molecular-dynamics equation of state of Erpenbeck & Luban
-// (Phys. Rev. A 32, 2920 (1985)) it is within a few tenths of a percent in the fluid up to
-// phi ~ 0.6; the verification cases use it only where phi < 0.35.
+// Z(phi) is Henderson's (reference_engine/henderson_eos.hpp); the verification cases use it
+// only where phi < 0.35.
 //
 // Hydrostatic balance dp/dz = -n m g in the local-density approximation gives, with
 // p = n k_B T Z(phi), mgz/k_B T + F(phi(z)) = const, where
@@ -11,11 +9,13 @@
 // (F' = (1/phi) d(phi Z)/d phi). The constant is fixed by the number of disks per unit width.
 #pragma once
 
+#include "henderson_eos.hpp"
+
 #include <vector>
 
 namespace gfdr::verify {
 
-double henderson_compressibility(double area_fraction);
+using gfdr::henderson_compressibility;
 double hydrostatic_potential(double area_fraction); // F(phi)
 
 // Number density n(z) (disks per sigma^2) of the hydrostatic profile of N/L disks per unit
