@@ -23,6 +23,11 @@ using verify::MeanError;
 using verify::Realization;
 
 constexpr double paper_mu_hat = 0.50, paper_omega_hat = 1.7;
+// Half a unit of the last digit the paper quotes: its numbers are known no better than this.
+constexpr double paper_mu_hat_digits = 0.005, paper_omega_hat_digits = 0.05;
+constexpr double paper_power_law_digits = 0.005; // 1.04 Lambda^-1.48
+// The paper's main results cover r = 0.99 - 0.999 at g = 1e-3: 1.98 <= Lambda < 6.25 (Sec. IV).
+constexpr double paper_main_lambda_low = 1.98, paper_main_lambda_high = 6.26;
 constexpr double agree_z = 3.0;  // |ours - paper| / error below this: agree
 constexpr double agree_p = 1e-3; // a chi^2 p-value above this: consistent
 constexpr double lambda_density_inversion =
@@ -135,19 +140,30 @@ std::string label_r(double r) {
     return text;
 }
 
-Claim z_claim(int figure, const std::string& claim, double paper, double ours, double error) {
+// `paper_digits`: the precision of the paper's quoted value (half a unit of its last digit),
+// added in quadrature to our statistical error.
+Claim z_claim(int figure, const std::string& claim, double paper, double ours, double error,
+              double paper_digits = 0.0) {
     char text[64];
     std::snprintf(text, sizeof text, "%.3g", paper);
-    char criterion[96];
-    std::snprintf(criterion, sizeof criterion, "|ours - paper| / error = %.2f < %.0f",
-                  std::fabs(ours - paper) / error, agree_z);
-    return {figure, claim, text, ours, error, std::fabs(ours - paper) / error < agree_z, criterion};
+    const double z = std::fabs(ours - paper) / std::hypot(error, paper_digits);
+    const bool agree = z < agree_z;
+    char criterion[160];
+    if (paper_digits > 0.0)
+        std::snprintf(criterion, sizeof criterion,
+                      "|ours - paper| / error = %.2f %s %.0f (error with +-%g for the paper's "
+                      "quoted digits)",
+                      z, agree ? "<" : ">=", agree_z, paper_digits);
+    else
+        std::snprintf(criterion, sizeof criterion, "|ours - paper| / error = %.2f %s %.0f", z,
+                      agree ? "<" : ">=", agree_z);
+    return {figure, claim, text, ours, error, agree, criterion};
 }
 
 // A fitted parameter against the paper's, with the fit's reduced chi^2 (model adequacy).
 Claim fit_claim(int figure, const std::string& claim, double paper, double ours, double error,
-                const analysis::LangevinFit& fit) {
-    Claim c = z_claim(figure, claim, paper, ours, error);
+                double paper_digits, const analysis::LangevinFit& fit) {
+    Claim c = z_claim(figure, claim, paper, ours, error, paper_digits);
     char text[64];
     std::snprintf(text, sizeof text, "; fit reduced chi2 = %.2f over %zu points",
                   fit.reduced_chi_square, fit.points);
@@ -157,9 +173,10 @@ Claim fit_claim(int figure, const std::string& claim, double paper, double ours,
 
 Claim p_claim(int figure, const std::string& claim, const analysis::ChiSquareSummary& s) {
     char criterion[128];
-    std::snprintf(criterion, sizeof criterion, "chi2 = %.1f over %zu points, p = %.3g > %.0e",
-                  s.chi_square, s.points, s.p_value, agree_p);
-    return {figure, claim, "holds", s.p_value, 0.0, s.p_value > agree_p, criterion};
+    const bool agree = s.p_value > agree_p;
+    std::snprintf(criterion, sizeof criterion, "chi2 = %.1f over %zu points, p = %.3g %s %.0e",
+                  s.chi_square, s.points, s.p_value, agree ? ">" : "<=", agree_p);
+    return {figure, claim, "holds", s.p_value, 0.0, agree, criterion};
 }
 
 // Weighted least squares y = a + b x; returns {a, b, error a, error b}.
@@ -268,7 +285,7 @@ FigureOutput figure1(Campaign& campaign) {
 
 FigureOutput figure2(Campaign& campaign) {
     FigureOutput f{2, {}, {}};
-    std::vector<double> lambda, k, ke, kc, kce, log_l, log_k, log_e;
+    std::vector<double> lambda, k, ke, kc, kce;
     for (double r : paper_restitutions()) {
         SceneData& d = campaign.scene(r, 1e-3);
         lambda.push_back(lambda_of(r, campaign.monolayers()));
@@ -276,25 +293,57 @@ FigureOutput figure2(Campaign& campaign) {
         ke.push_back(d.block_kinetic.error);
         kc.push_back(d.block_com_kinetic.mean);
         kce.push_back(d.block_com_kinetic.error);
-        // Below Lambda_c = 1.066 (Bromberg et al.) there is no density inversion and K -> T0 as
-        // Lambda -> 0: the power law is fitted where the column is inverted.
-        if (lambda.back() <= lambda_density_inversion) continue;
-        log_l.push_back(std::log(lambda.back()));
-        log_k.push_back(std::log(k.back()));
-        log_e.push_back(ke.back() / k.back());
     }
-    const auto fit = line_fit(log_l, log_k, log_e);
-    const double a = std::exp(fit[0]), a_error = a * fit[2], b = fit[1], b_error = fit[3];
-    std::vector<double> fit_x, fit_y, paper_y;
-    for (double l = 0.5; l <= 7.0; l *= 1.05) {
-        fit_x.push_back(l);
-        fit_y.push_back(a * std::pow(l, b));
-        paper_y.push_back(1.04 * std::pow(l, -1.48));
+    // The paper does not state the range of its fit. Two: its main range (r = 0.99 - 0.999),
+    // and every inverted column (Lambda > Lambda_c = 1.066, Bromberg et al.: below it K -> T0
+    // as Lambda -> 0, no power law).
+    std::vector<double> fit_x;
+    for (double l = 0.5; l <= 7.0; l *= 1.05) fit_x.push_back(l);
+    auto power_law = [&](double low, double high, const std::string& range) {
+        std::vector<double> log_l, log_k, log_e;
+        for (std::size_t n = 0; n < lambda.size(); ++n)
+            if (lambda[n] > low && lambda[n] < high) {
+                log_l.push_back(std::log(lambda[n]));
+                log_k.push_back(std::log(k[n]));
+                log_e.push_back(ke[n] / k[n]);
+            }
+        const auto fit = line_fit(log_l, log_k, log_e);
+        const double a = std::exp(fit[0]), a_error = a * fit[2], b = fit[1], b_error = fit[3];
+        f.claims.push_back(z_claim(2, "K_bar = a Lambda^b (" + range + "): prefactor a", 1.04, a,
+                                   a_error, paper_power_law_digits));
+        f.claims.push_back(z_claim(2, "K_bar = a Lambda^b (" + range + "): exponent b", -1.48, b,
+                                   b_error, paper_power_law_digits));
+        std::vector<double> y;
+        for (double l : fit_x) y.push_back(a * std::pow(l, b));
+        return y;
+    };
+    const auto main_fit_y = power_law(paper_main_lambda_low, paper_main_lambda_high,
+                                      "the paper's main range 1.98 <= Lambda < 6.25");
+    const auto wide_fit_y = power_law(lambda_density_inversion, 1e9, "Lambda > 1.066");
+    // Our points against the paper's line itself, where the paper's main results lie.
+    double worst_z = 0.0, worst_deviation = 0.0;
+    for (std::size_t n = 0; n < lambda.size(); ++n) {
+        if (lambda[n] < paper_main_lambda_low || lambda[n] > paper_main_lambda_high) continue;
+        const double line = 1.04 * std::pow(lambda[n], -1.48);
+        const double digits = line * std::hypot(paper_power_law_digits / 1.04,
+                                                paper_power_law_digits * std::log(lambda[n]));
+        const double z = (k[n] - line) / std::hypot(ke[n], digits);
+        if (std::fabs(z) > std::fabs(worst_z)) {
+            worst_z = z;
+            worst_deviation = k[n] / line - 1.0;
+        }
     }
-    f.claims.push_back(
-        z_claim(2, "K_bar = a Lambda^b (Lambda > 1.066): prefactor a", 1.04, a, a_error));
-    f.claims.push_back(
-        z_claim(2, "K_bar = a Lambda^b (Lambda > 1.066): exponent b", -1.48, b, b_error));
+    char worst[160];
+    std::snprintf(worst, sizeof worst,
+                  "largest |K_bar / line - 1| = %.3f, z = %.2f (error with the line's quoted "
+                  "digits) %s %.0f",
+                  std::fabs(worst_deviation), worst_z, std::fabs(worst_z) < agree_z ? "<" : ">=",
+                  agree_z);
+    f.claims.push_back({2, "K_bar on the paper's line 1.04 Lambda^-1.48 (1.98 <= Lambda < 6.25)",
+                        "on the line", worst_deviation, 0.0, std::fabs(worst_z) < agree_z,
+                        worst});
+    std::vector<double> paper_y;
+    for (double l : fit_x) paper_y.push_back(1.04 * std::pow(l, -1.48));
     const auto lowest =
         static_cast<std::size_t>(std::min_element(kc.begin(), kc.end()) - kc.begin());
     f.claims.push_back(
@@ -313,7 +362,9 @@ FigureOutput figure2(Campaign& campaign) {
                        "", "Lambda", "energy per disk / of the COM",
                        json::array({series("K_bar", "points", lambda, k, ke),
                                     series("K_COMz", "points", lambda, kc, kce),
-                                    series("fit a Lambda^b", "line", fit_x, fit_y),
+                                    series("fit 1.98 <= Lambda < 6.25", "line", fit_x,
+                                           main_fit_y),
+                                    series("fit Lambda > 1.066", "dotted", fit_x, wide_fit_y),
                                     series("paper 1.04 Lambda^-1.48", "dashed", fit_x, paper_y)}),
                        "log", "log")})}};
     return f;
@@ -461,10 +512,11 @@ FigureOutput figure6(Campaign& campaign) {
     const auto fit = analysis::fit_scaled_spectrum(fit_w, fit_s, fit_e);
     f.claims.push_back(fit_claim(6,
                                  "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): mu_hat",
-                                 paper_mu_hat, fit.mu_hat, fit.mu_hat_error, fit));
+                                 paper_mu_hat, fit.mu_hat, fit.mu_hat_error, paper_mu_hat_digits, fit));
     f.claims.push_back(
         fit_claim(6, "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): Omega_hat",
-                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, fit));
+                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, paper_omega_hat_digits,
+                  fit));
     const auto [px, py] =
         model_curve(analysis::scaled_power_spectrum, paper_mu_hat, paper_omega_hat, 8.0);
     const auto [ox, oy] =
@@ -598,10 +650,11 @@ FigureOutput figure9(Campaign& campaign) {
     const auto fit = analysis::fit_scaled_response(w, re, ree, im, ime);
     f.claims.push_back(
         fit_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): mu_hat",
-                  paper_mu_hat, fit.mu_hat, fit.mu_hat_error, fit));
+                  paper_mu_hat, fit.mu_hat, fit.mu_hat_error, paper_mu_hat_digits, fit));
     f.claims.push_back(
         fit_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): Omega_hat",
-                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, fit));
+                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, paper_omega_hat_digits,
+                  fit));
     const auto [rx, ry] =
         model_curve(analysis::scaled_response_real, paper_mu_hat, paper_omega_hat, 8.0);
     real.push_back(series("paper mu_hat = 0.50, Omega_hat = 1.7", "line", rx, ry));

@@ -21,8 +21,9 @@ def draw_series(ax, s):
         # a narrow column a line).
         ax.scatter(x, y, s=0.5, color="k", marker=".", linewidths=0)
         ax.set_xlim(min(x), max(x))
-    elif style in ("line", "dashed"):
-        ax.plot(x, y, "-" if style == "line" else "--", label=s["label"], lw=1.5)
+    elif style in ("line", "dashed", "dotted"):
+        dash = {"line": "-", "dashed": "--", "dotted": ":"}[style]
+        ax.plot(x, y, dash, label=s["label"], lw=1.5)
     elif err is not None:
         ax.errorbar(x, y, yerr=err, fmt="o", ms=3, capsize=1.5, label=s["label"], lw=0.8)
     else:
