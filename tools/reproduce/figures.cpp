@@ -245,7 +245,8 @@ FigureOutput figure1(Campaign& campaign) {
         const Realization& last = d.runs["rung"].back();
         // The engine keeps x unwrapped between cell crossings: fold it into the periodic strip.
         std::vector<double> x;
-        for (double xi : last.snapshot_x) x.push_back(xi - d.scene.width * std::floor(xi / d.scene.width));
+        for (double xi : last.snapshot_x)
+            x.push_back(xi - d.scene.width * std::floor(xi / d.scene.width));
         panels.push_back(panel("snapshot, " + label_r(r), "x [sigma]", "z [sigma]",
                                json::array({series("disks", "disks", x, last.snapshot_z)})));
     }
@@ -337,11 +338,10 @@ FigureOutput figure2(Campaign& campaign) {
     std::snprintf(worst, sizeof worst,
                   "largest |K_bar / line - 1| = %.3f, z = %.2f (error with the line's quoted "
                   "digits) %s %.0f",
-                  std::fabs(worst_deviation), worst_z, std::fabs(worst_z) < agree_z ? "<" : ">=",
-                  agree_z);
+                  std::fabs(worst_deviation), worst_z,
+                  std::fabs(worst_z) < agree_z ? "<" : ">=", agree_z);
     f.claims.push_back({2, "K_bar on the paper's line 1.04 Lambda^-1.48 (1.98 <= Lambda < 6.25)",
-                        "on the line", worst_deviation, 0.0, std::fabs(worst_z) < agree_z,
-                        worst});
+                        "on the line", worst_deviation, 0.0, std::fabs(worst_z) < agree_z, worst});
     std::vector<double> paper_y;
     for (double l : fit_x) paper_y.push_back(1.04 * std::pow(l, -1.48));
     const auto lowest =
@@ -362,8 +362,7 @@ FigureOutput figure2(Campaign& campaign) {
                        "", "Lambda", "energy per disk / of the COM",
                        json::array({series("K_bar", "points", lambda, k, ke),
                                     series("K_COMz", "points", lambda, kc, kce),
-                                    series("fit 1.98 <= Lambda < 6.25", "line", fit_x,
-                                           main_fit_y),
+                                    series("fit 1.98 <= Lambda < 6.25", "line", fit_x, main_fit_y),
                                     series("fit Lambda > 1.066", "dotted", fit_x, wide_fit_y),
                                     series("paper 1.04 Lambda^-1.48", "dashed", fit_x, paper_y)}),
                        "log", "log")})}};
@@ -510,13 +509,12 @@ FigureOutput figure6(Campaign& campaign) {
             }
     }
     const auto fit = analysis::fit_scaled_spectrum(fit_w, fit_s, fit_e);
-    f.claims.push_back(fit_claim(6,
-                                 "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): mu_hat",
-                                 paper_mu_hat, fit.mu_hat, fit.mu_hat_error, paper_mu_hat_digits, fit));
     f.claims.push_back(
-        fit_claim(6, "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): Omega_hat",
-                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, paper_omega_hat_digits,
-                  fit));
+        fit_claim(6, "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): mu_hat", paper_mu_hat,
+                  fit.mu_hat, fit.mu_hat_error, paper_mu_hat_digits, fit));
+    f.claims.push_back(fit_claim(
+        6, "scaled S fit (0.99 <= r <= 0.996, omega_hat in [1, 4]): Omega_hat", paper_omega_hat,
+        fit.omega_hat, fit.omega_hat_error, paper_omega_hat_digits, fit));
     const auto [px, py] =
         model_curve(analysis::scaled_power_spectrum, paper_mu_hat, paper_omega_hat, 8.0);
     const auto [ox, oy] =
@@ -651,10 +649,9 @@ FigureOutput figure9(Campaign& campaign) {
     f.claims.push_back(
         fit_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): mu_hat",
                   paper_mu_hat, fit.mu_hat, fit.mu_hat_error, paper_mu_hat_digits, fit));
-    f.claims.push_back(
-        fit_claim(9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): Omega_hat",
-                  paper_omega_hat, fit.omega_hat, fit.omega_hat_error, paper_omega_hat_digits,
-                  fit));
+    f.claims.push_back(fit_claim(
+        9, "scaled chi fit (0.99 <= r <= 0.996, omega_hat in [0.5, 4]): Omega_hat", paper_omega_hat,
+        fit.omega_hat, fit.omega_hat_error, paper_omega_hat_digits, fit));
     const auto [rx, ry] =
         model_curve(analysis::scaled_response_real, paper_mu_hat, paper_omega_hat, 8.0);
     real.push_back(series("paper mu_hat = 0.50, Omega_hat = 1.7", "line", rx, ry));
