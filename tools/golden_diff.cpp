@@ -1,12 +1,16 @@
 // golden-diff NEW OLD [--mode statistical|tolerance|exact] [--abs A] [--rel R]
-//             [--tolerance COLUMN=ABS,REL]... [--skip COLUMN]... [--z-false-rate P]
+//             [--tolerance COLUMN=ABS,REL]... [--skip COLUMN]... [--z-false-rate P] [--error-blocks R]
 // Compares every .tsv table of the folder (or file) OLD with the same table in NEW, row by row
 // and column by column, and names each difference. Modes:
 //  exact        the cells must be the same text (bit-identical runs within one build);
 //  tolerance    |new - old| <= abs + rel |old| per column (defaults --abs/--rel, or per column);
-//  statistical  a column X with a partner X_error (or "measured" with "error") is compared by
+//  statistical  a column X with a partner X_error ("measured": "error", A_measured: A_error) by
 //               z = (new - old)/sqrt(e_new^2 + e_old^2) against a threshold for the stated total
-//               false-failure rate over all such cells (Bonferroni); other columns as tolerance.
+//               false-failure rate over all such cells (Bonferroni); with --error-blocks R the
+//               partner X_error itself is compared as an estimate of a standard error from R
+//               independent blocks (relative sampling error 1/sqrt(2(R-1)), on log(e_new/e_old));
+//               without it, and for every other column, as tolerance. So a run whose trajectory
+//               differs (another compiler, CPU or seed) passes where its statistics agree.
 // Exit: 0 same, 1 differences, 2 usage or unreadable input.
 #include <CLI/CLI.hpp>
 
@@ -14,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -54,6 +59,16 @@ double parse(const std::string& text) {
     }
 }
 
+// The column holding X's standard error: "error" for "measured", A_error for A_measured (the
+// verify tables' convention), else X_error.
+std::string error_partner(const std::string& column) {
+    if (column == "measured") return "error";
+    const std::string suffix = "_measured";
+    if (column.size() > suffix.size() && column.ends_with(suffix))
+        return column.substr(0, column.size() - suffix.size()) + "_error";
+    return column + "_error";
+}
+
 double inverse_normal_tail(double p) { // z with P(Z > z) = p, by bisection on erfc
     double low = 0.0, high = 40.0;
     for (int k = 0; k < 200; ++k) {
@@ -69,6 +84,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Compare verify/simulate/analyze tables with golden data"};
     std::string new_path, old_path, mode = "statistical";
     double abs_tolerance = 0.0, rel_tolerance = 1e-9, false_rate = 1e-3;
+    int error_blocks = 0;
     std::vector<std::string> tolerances, skips;
     app.add_option("new", new_path, "new output folder or .tsv")->required();
     app.add_option("old", old_path, "golden folder or .tsv")->required();
@@ -79,6 +95,10 @@ int main(int argc, char** argv) {
     app.add_option("--tolerance", tolerances, "COLUMN=ABS,REL for one column");
     app.add_option("--skip", skips, "a column not to compare (derived quantities such as z)");
     app.add_option("--z-false-rate", false_rate, "statistical mode: total false-failure rate");
+    app.add_option("--error-blocks", error_blocks,
+                   "statistical mode: the errors come from at least R independent blocks "
+                   "(compare X_error columns statistically; 0: by tolerance)")
+        ->check(CLI::Range(0, 1 << 30));
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& help) {
@@ -118,9 +138,9 @@ int main(int argc, char** argv) {
             tables.push_back({read_table(n), read_table(o)});
             const Table& old_table = tables.back().second;
             for (const auto& column : old_table.columns) {
-                const std::string partner = column == "measured" ? "error" : column + "_error";
+                const std::string partner = error_partner(column);
                 if (std::find(old_table.columns.begin(), old_table.columns.end(), partner) != old_table.columns.end())
-                    statistical_cells += old_table.cells.size();
+                    statistical_cells += old_table.cells.size() * (error_blocks > 1 ? 2 : 1);
             }
         }
         const double z_max = inverse_normal_tail(false_rate / (2.0 * std::max<std::size_t>(1, statistical_cells)));
@@ -142,6 +162,12 @@ int main(int argc, char** argv) {
                 const auto it = std::find(golden.columns.begin(), golden.columns.end(), c);
                 return it == golden.columns.end() ? -1 : static_cast<int>(it - golden.columns.begin());
             };
+            // Columns that are the error partner of another column of this table.
+            std::set<std::string> error_partners;
+            for (const auto& c : golden.columns) {
+                const std::string partner = error_partner(c);
+                if (column_index(partner) >= 0) error_partners.insert(partner);
+            }
             for (std::size_t r = 0; r < golden.cells.size(); ++r) {
                 for (std::size_t c = 0; c < golden.columns.size(); ++c) {
                     const std::string& column = golden.columns[c];
@@ -151,9 +177,16 @@ int main(int argc, char** argv) {
                     bool same = true;
                     std::string detail;
                     const double x = parse(a), y = parse(b);
-                    const int error_column = column_index(column == "measured" ? "error" : column + "_error");
+                    const int error_column = column_index(error_partner(column));
                     if (mode == "exact" || (std::isnan(x) && std::isnan(y) && a == b)) {
                         same = a == b;
+                    } else if (mode == "statistical" && error_blocks > 1 && error_partners.count(column)) {
+                        // log of a standard-error estimate from R blocks: sd 1/sqrt(2(R-1)).
+                        const double sd = std::sqrt(2.0) / std::sqrt(2.0 * (error_blocks - 1));
+                        const double z = (x > 0.0 && y > 0.0) ? std::log(x / y) / sd : (x == y ? 0.0 : std::numeric_limits<double>::infinity());
+                        same = x == y || std::fabs(z) <= z_max || (std::isnan(x) && std::isnan(y));
+                        detail = "error estimates, log ratio z = " + std::to_string(z) + ", threshold " +
+                                 std::to_string(z_max);
                     } else if (mode == "statistical" && error_column >= 0) {
                         const double ex = parse(fresh.cells[r][error_column]), ey = parse(golden.cells[r][error_column]);
                         const double z = (x - y) / std::hypot(ex, ey);

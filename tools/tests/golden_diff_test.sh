@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# golden-diff on small synthetic tables: what it must accept and what it must reject.
+# Usage: golden_diff_test.sh GOLDEN_DIFF
+set -euo pipefail
+diff_tool=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# A header and rows of tab-separated cells.
+table() {
+  local path=$1
+  shift
+  printf '%s\n' "$@" | tr ' ' '\t' >"$path"
+}
+expect() { # expect CODE ARGS...: golden-diff must exit with CODE
+  local code=$1
+  shift
+  local got=0
+  "$diff_tool" "$@" >"$work/out" 2>&1 || got=$?
+  if [ "$got" != "$code" ]; then
+    echo "golden-diff $*: exit $got, expected $code" >&2
+    cat "$work/out" >&2
+    exit 1
+  fi
+}
+
+table "$work/old.tsv" "omega density_measured density_error S S_error" "1 0.50 0.01 2.0 0.1" "2 0.40 0.01 1.0 0.1"
+cp "$work/old.tsv" "$work/same.tsv"
+expect 0 "$work/same.tsv" "$work/old.tsv"
+
+# Another trajectory: values within their errors, errors within their sampling error.
+table "$work/close.tsv" "omega density_measured density_error S S_error" "1 0.51 0.011 2.1 0.09" "2 0.39 0.0095 1.05 0.11"
+expect 0 "$work/close.tsv" "$work/old.tsv" --error-blocks 50
+# ... fails without --error-blocks (error columns then compared at 1e-9).
+expect 1 "$work/close.tsv" "$work/old.tsv"
+
+# A_measured pairs with A_error: 10 errors off is a difference.
+table "$work/far.tsv" "omega density_measured density_error S S_error" "1 0.60 0.01 2.0 0.1" "2 0.40 0.01 1.0 0.1"
+expect 1 "$work/far.tsv" "$work/old.tsv" --error-blocks 50
+grep -q "column density_measured" "$work/out" || { echo "did not name density_measured" >&2; exit 1; }
+
+# An error five times smaller is not a sampling fluctuation for 50 blocks (sd of log 0.2).
+table "$work/small_error.tsv" "omega density_measured density_error S S_error" "1 0.50 0.01 2.0 0.02" "2 0.40 0.01 1.0 0.1"
+expect 1 "$work/small_error.tsv" "$work/old.tsv" --error-blocks 50
+grep -q "column S_error" "$work/out" || { echo "did not name S_error" >&2; exit 1; }
+# ... but it is for 3 blocks (sd of log 1.0).
+expect 0 "$work/small_error.tsv" "$work/old.tsv" --error-blocks 3
+
+# The grid column has no error: compared by tolerance.
+table "$work/grid.tsv" "omega density_measured density_error S S_error" "1.5 0.50 0.01 2.0 0.1" "2 0.40 0.01 1.0 0.1"
+expect 1 "$work/grid.tsv" "$work/old.tsv" --error-blocks 50
+expect 0 "$work/grid.tsv" "$work/old.tsv" --error-blocks 50 --skip omega
+echo "golden-diff: all cases behave"
