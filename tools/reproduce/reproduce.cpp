@@ -49,6 +49,24 @@ std::string provenance_json(const CampaignOptions& options) {
     return j.dump();
 }
 
+// Events of every master trajectory and realization file the chosen figures use.
+double campaign_events(const CampaignOptions& options) {
+    double events = 0.0;
+    for (const SceneNeeds& n : campaign_needs(options.scale, options.figures)) {
+        events += read_base_state(options.out, n.name).events;
+        const std::pair<const char*, int> kinds[] = {{"stationary", n.stationary},
+                                                     {"plus", n.steps},
+                                                     {"minus", n.steps},
+                                                     {"small_plus", n.small_steps},
+                                                     {"small_minus", n.small_steps}};
+        for (const auto& [kind, count] : kinds)
+            for (int i = 0; i < count; ++i)
+                if (const auto r = read_realization(realization_path(options.out, n.name, kind, i)))
+                    events += static_cast<double>(r->counts_end.events);
+    }
+    return events;
+}
+
 std::string report(const CampaignOptions& options, const std::vector<FigureOutput>& figures) {
     std::ostringstream md;
     const ScaleSizes s = sizes_for(options.scale);
@@ -221,18 +239,34 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     }
     write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
     write_file_atomically(out + "/figures/REPORT.md", report(options, outputs));
-    // Timings apart from the results, which must not depend on them.
-    write_file_atomically(
-        out + "/timings.json",
-        nlohmann::json{{"wall_seconds", totals.wall_seconds},
-                       {"events_this_run", totals.events},
-                       {"tasks_run", totals.tasks_run},
-                       {"tasks_skipped", totals.tasks_skipped},
-                       {"threads", options.threads},
-                       {"ranks", ranks},
-                       {"events_per_second", totals.events / std::max(totals.wall_seconds, 1e-9)}}
-                .dump(1) +
-            "\n");
+    // Timings apart from the results, which must not depend on them. A campaign is often run in
+    // several sittings (killed, resumed, extended by figures): every completed run is appended,
+    // and the events of all the campaign's files are summed, so the cost of what is on disk is
+    // known however it was reached.
+    nlohmann::json timings;
+    if (std::ifstream in(out + "/timings.json"); in)
+        timings = nlohmann::json::parse(in, nullptr, false);
+    if (!timings.is_object()) timings = nlohmann::json::object();
+    if (!timings.contains("runs")) {
+        nlohmann::json earlier = timings; // a campaign of an older build: its single run
+        timings = {{"runs", nlohmann::json::array()}};
+        if (!earlier.empty()) timings["runs"].push_back(earlier);
+    }
+    timings["runs"].push_back(
+        {{"version", version_string()},
+         {"figures", figures},
+         {"wall_seconds", totals.wall_seconds},
+         {"events_this_run", totals.events},
+         {"tasks_run", totals.tasks_run},
+         {"tasks_skipped", totals.tasks_skipped},
+         {"threads", options.threads},
+         {"ranks", ranks},
+         {"events_per_second", totals.events / std::max(totals.wall_seconds, 1e-9)}});
+    double wall_seconds = 0.0;
+    for (const auto& run : timings["runs"]) wall_seconds += run.value("wall_seconds", 0.0);
+    timings["completed_runs_wall_seconds"] = wall_seconds;
+    timings["campaign_events"] = campaign_events(options);
+    write_file_atomically(out + "/timings.json", timings.dump(1) + "\n");
     if (!no_plots) {
         const std::string command = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
                                     "/tools/reproduce/plot_figures.py '" + out + "/figures'";
