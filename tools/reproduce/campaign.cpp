@@ -185,19 +185,26 @@ struct Task {
     int index;
 };
 
+// Tasks done and the ETA of this rank's share. Tasks differ in cost (a stationary record is
+// several times a step response, a dilute scene costs more per c/g), so the ETA is from their
+// expected work, not their number.
 class Progress {
   public:
-    Progress(bool quiet, std::string stage, std::size_t total)
-        : quiet_(quiet), stage_(std::move(stage)), total_(total), start_(Clock::now()) {}
-    void done(double events) {
+    Progress(bool quiet, std::string stage) : quiet_(quiet), stage_(std::move(stage)) {}
+    void start(std::size_t tasks, double work) {
+        total_ = tasks;
+        total_work_ = work;
+        start_ = Clock::now();
+    }
+    void done(double events, double work) {
         std::lock_guard lock(mutex_);
         ++done_;
         events_ += events;
+        work_ += work;
         const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
         if (quiet_ || (elapsed - last_ < 2.0 && done_ < total_)) return;
         last_ = elapsed;
-        const double eta =
-            elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_);
+        const double eta = elapsed / std::max(work_, 1e-300) * (total_work_ - work_);
         std::fprintf(stderr, "[reproduce] %s: %zu / %zu tasks, %.3g events/s, ETA %.0f s\n",
                      stage_.c_str(), done_, total_, events_ / std::max(elapsed, 1e-9), eta);
     }
@@ -206,26 +213,31 @@ class Progress {
   private:
     bool quiet_;
     std::string stage_;
-    std::size_t total_, done_ = 0;
-    double events_ = 0, last_ = -1e9;
-    Clock::time_point start_;
+    std::size_t total_ = 0, done_ = 0;
+    double total_work_ = 0, work_ = 0, events_ = 0, last_ = -1e9;
+    Clock::time_point start_ = Clock::now();
     std::mutex mutex_;
 };
 
-// Runs `run(task)` for this rank's share of `tasks` on `threads` OpenMP threads.
-template <class T, class Run>
+// Runs `run(task)` for this rank's share of `tasks` on `threads` OpenMP threads; `work(task)`
+// is its expected cost (for the ETA).
+template <class T, class Run, class Work>
 void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Progress& progress,
-               Run run) {
+               Run run, Work work) {
     std::vector<const T*> mine;
+    double total_work = 0.0;
     for (std::size_t k = 0; k < tasks.size(); ++k)
-        if (static_cast<int>(k % static_cast<std::size_t>(options.ranks)) == options.rank)
+        if (static_cast<int>(k % static_cast<std::size_t>(options.ranks)) == options.rank) {
             mine.push_back(&tasks[k]);
+            total_work += work(tasks[k]);
+        }
+    progress.start(mine.size(), total_work);
     std::exception_ptr failure;
     std::mutex failure_mutex;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(options.threads)
     for (std::size_t k = 0; k < mine.size(); ++k) {
         try {
-            progress.done(run(*mine[k]));
+            progress.done(run(*mine[k]), work(*mine[k]));
         } catch (...) {
             std::lock_guard lock(failure_mutex);
             if (!failure) failure = std::current_exception();
@@ -290,9 +302,11 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     }
     // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
     options.barrier();
-    Progress base_progress(options.quiet, "stationary states", bases.size());
-    run_share(bases, options, base_progress,
-              [&](const SceneNeeds* n) { return run_base_task(*n, sizes, options); });
+    Progress base_progress(options.quiet, "stationary states");
+    run_share(
+        bases, options, base_progress,
+        [&](const SceneNeeds* n) { return run_base_task(*n, sizes, options); },
+        [&](const SceneNeeds*) { return 1.0; });
     options.barrier();
 
     std::vector<Task> tasks;
@@ -331,24 +345,43 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         return it->second;
     };
     options.barrier();
-    Progress progress(options.quiet, "realizations", tasks.size());
-    run_share(tasks, options, progress, [&](const Task& task) {
-        const BaseState base = read_base_state(options.out, task.needs->name);
-        verify::EnsemblePlan plan;
-        plan.scene =
-            realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
-        plan.decorrelation = sizes.decorrelation * base.time_scale;
-        const bool stationary = task.kind == "stationary";
-        const double samples =
-            stationary ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
-                       : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
-        plan.record = plan.scene.sample_interval * samples;
-        const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
-        const verify::Realization r = verify::run_realization(plan, state, task.index);
-        write_realization(realization_path(options.out, task.needs->name, task.kind, task.index),
-                          r);
-        return static_cast<double>(r.counts_end.events);
-    });
+    Progress progress(options.quiet, "realizations");
+    // A task's expected events: its c/g times its scene's events per c/g on the master
+    // trajectory (the r -> 1 columns cost several times more per c/g).
+    std::map<std::string, double> events_per_time_scale;
+    for (const Task& task : tasks)
+        if (!events_per_time_scale.count(task.needs->name)) {
+            const BaseState base = read_base_state(options.out, task.needs->name);
+            events_per_time_scale[task.needs->name] =
+                base.events / std::max(base.master_time / base.time_scale, 1e-300);
+        }
+    auto length = [&](const Task& task) {
+        const double record = task.kind == "stationary"
+                                  ? static_cast<double>(sizes.segment_samples * sizes.segments) /
+                                        sizes.samples_per_time_scale
+                                  : sizes.integration + sizes.tail;
+        return (sizes.decorrelation + record) * events_per_time_scale.at(task.needs->name);
+    };
+    run_share(
+        tasks, options, progress,
+        [&](const Task& task) {
+            const BaseState base = read_base_state(options.out, task.needs->name);
+            verify::EnsemblePlan plan;
+            plan.scene =
+                realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
+            plan.decorrelation = sizes.decorrelation * base.time_scale;
+            const bool stationary = task.kind == "stationary";
+            const double samples =
+                stationary ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
+                           : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
+            plan.record = plan.scene.sample_interval * samples;
+            const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
+            const verify::Realization r = verify::run_realization(plan, state, task.index);
+            write_realization(
+                realization_path(options.out, task.needs->name, task.kind, task.index), r);
+            return static_cast<double>(r.counts_end.events);
+        },
+        length);
     options.barrier();
     totals.tasks_run = static_cast<int>(bases.size() + tasks.size());
     totals.events = base_progress.events() + progress.events();
