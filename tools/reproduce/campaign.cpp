@@ -276,6 +276,19 @@ BaseState read_base_state(const std::string& out, const std::string& scene) {
     return b;
 }
 
+std::vector<std::pair<std::string, int>> realization_counts(const SceneNeeds& needs) {
+    return {{"stationary", needs.stationary},
+            {"plus", needs.steps},
+            {"minus", needs.steps},
+            {"small_plus", needs.small_steps},
+            {"small_minus", needs.small_steps}};
+}
+
+double record_samples(const ScaleSizes& sizes, const std::string& kind) {
+    return kind == "stationary" ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
+                                : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
+}
+
 Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed,
                         const std::string& kind, double time_scale) {
     Scene scene = campaign_scene(needs, sizes, seed);
@@ -326,11 +339,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
                     tasks.push_back({&n, kind, i});
             }
         };
-        add("stationary", n.stationary);
-        add("plus", n.steps);
-        add("minus", n.steps);
-        add("small_plus", n.small_steps);
-        add("small_minus", n.small_steps);
+        for (const auto& [kind, count] : realization_counts(n)) add(kind, count);
     }
     // Branch states are read once per scene and group, by whichever thread needs one first.
     std::map<std::pair<std::string, int>, EngineState> states;
@@ -356,10 +365,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
                 base.events / std::max(base.master_time / base.time_scale, 1e-300);
         }
     auto length = [&](const Task& task) {
-        const double record = task.kind == "stationary"
-                                  ? static_cast<double>(sizes.segment_samples * sizes.segments) /
-                                        sizes.samples_per_time_scale
-                                  : sizes.integration + sizes.tail;
+        const double record = record_samples(sizes, task.kind) / sizes.samples_per_time_scale;
         return (sizes.decorrelation + record) * events_per_time_scale.at(task.needs->name);
     };
     run_share(
@@ -370,11 +376,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
             plan.scene =
                 realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
             plan.decorrelation = sizes.decorrelation * base.time_scale;
-            const bool stationary = task.kind == "stationary";
-            const double samples =
-                stationary ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
-                           : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
-            plan.record = plan.scene.sample_interval * samples;
+            plan.record = plan.scene.sample_interval * record_samples(sizes, task.kind);
             const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
             const verify::Realization r = verify::run_realization(plan, state, task.index);
             write_realization(

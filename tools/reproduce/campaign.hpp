@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gfdr::reproduce {
@@ -45,7 +46,13 @@ std::string realization_path(const std::string& out, const std::string& scene,
                              const std::string& kind, int index);
 BaseState read_base_state(const std::string& out, const std::string& scene);
 
-// The kinds of realization files: "stationary", "plus", "minus", "small_plus", "small_minus".
+// The kinds of realization files ("stationary", "plus", "minus", "small_plus", "small_minus")
+// and how many of each these needs.
+std::vector<std::pair<std::string, int>> realization_counts(const SceneNeeds& needs);
+
+// Sample intervals recorded by a realization of this kind (after its decorrelation).
+double record_samples(const ScaleSizes& sizes, const std::string& kind);
+
 // The scene of a realization kind with its sample interval set from the base state.
 Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed,
                         const std::string& kind, double time_scale);

@@ -97,11 +97,7 @@ class Campaign {
         d.block_kinetic = verify::mean_error(k);
         d.block_com_kinetic = verify::mean_error(kc);
         d.block_height = verify::mean_error(z);
-        load("stationary", d.needs.stationary);
-        load("plus", d.needs.steps);
-        load("minus", d.needs.steps);
-        load("small_plus", d.needs.small_steps);
-        load("small_minus", d.needs.small_steps);
+        for (const auto& [kind, count] : realization_counts(d.needs)) load(kind, count);
         if (d.needs.stationary > 0) {
             d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"],
                                                      sizes_.segment_samples, groups());

@@ -54,12 +54,7 @@ double campaign_events(const CampaignOptions& options) {
     double events = 0.0;
     for (const SceneNeeds& n : campaign_needs(options.scale, options.figures)) {
         events += read_base_state(options.out, n.name).events;
-        const std::pair<const char*, int> kinds[] = {{"stationary", n.stationary},
-                                                     {"plus", n.steps},
-                                                     {"minus", n.steps},
-                                                     {"small_plus", n.small_steps},
-                                                     {"small_minus", n.small_steps}};
-        for (const auto& [kind, count] : kinds)
+        for (const auto& [kind, count] : realization_counts(n))
             for (int i = 0; i < count; ++i)
                 if (const auto r = read_realization(realization_path(options.out, n.name, kind, i)))
                     events += static_cast<double>(r->counts_end.events);
@@ -198,11 +193,11 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
         const ScaleSizes s = sizes_for(options.scale);
         double time_scales = 0, events = 0;
         for (const SceneNeeds& n : needs) {
-            const double scene_time_scales =
-                s.equilibration + 2 * s.check_window + (s.groups - 1) * s.ladder_spacing +
-                n.stationary * (s.decorrelation +
-                                double(s.segment_samples * s.segments) / s.samples_per_time_scale) +
-                2 * (n.steps + n.small_steps) * (s.decorrelation + s.integration + s.tail);
+            double scene_time_scales =
+                s.equilibration + 2 * s.check_window + (s.groups - 1) * s.ladder_spacing;
+            for (const auto& [kind, count] : realization_counts(n))
+                scene_time_scales +=
+                    count * (s.decorrelation + record_samples(s, kind) / s.samples_per_time_scale);
             time_scales += scene_time_scales;
             events +=
                 scene_time_scales * s.particles *
