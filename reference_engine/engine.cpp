@@ -403,6 +403,7 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
                  EventKind::top_wall);
 
     Event pair{never, 0, i, EventKind::none};
+    const bool free_flight = gravity_ == 0.0;
     auto consider_partner = [&](std::uint32_t j) {
         const double tj = disk_[j].time;
         // The periodic image, chosen where the disks are now (neighbours: |dx| < width/2).
@@ -414,9 +415,15 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
         const double reference = std::max(ti, tj);
         const double back_i = reference - ti, back_j = reference - tj;
         const double dx = (disk_[j].x + disk_[j].vx * back_j) - (xi + vxi * back_i) - image;
-        const double dz = height_at(j, back_j) - height_after(zi, vzi, gravity_, back_i);
-        const double dvz = vertical_velocity_after(disk_[j].vz, gravity_, back_j) -
-                           vertical_velocity_after(vzi, gravity_, back_i);
+        double dz, dvz;
+        if (free_flight) { // the same numbers as below with g = 0, in fewer operations
+            dz = (disk_[j].z + disk_[j].vz * back_j) - (zi + vzi * back_i);
+            dvz = disk_[j].vz - vzi;
+        } else {
+            dz = height_at(j, back_j) - height_after(zi, vzi, gravity_, back_i);
+            dvz = vertical_velocity_after(disk_[j].vz, gravity_, back_j) -
+                  vertical_velocity_after(vzi, gravity_, back_i);
+        }
         const double tau = pair_contact_time(dx, dz, disk_[j].vx - vxi, dvz, sigma_);
         if (tau == never) return;
         const double t = std::max(now_, reference + tau);

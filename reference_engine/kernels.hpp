@@ -48,6 +48,8 @@ inline double fall_time(double drop, double vz, double gravity) {
 inline double rise_time(double rise, double vz, double gravity) {
     if (vz <= 0.0) return never;
     if (rise < 0.0) rise = 0.0;
+    // g = 0: the root below with sqrt(vz^2) = vz exactly, without the square root.
+    if (gravity == 0.0) return rise / vz;
     const double discriminant = vz * vz - 2.0 * gravity * rise;
     if (discriminant < 0.0) return never; // turning point below the target
     // Smaller root (vz - sqrt(disc))/g written as 2 rise/(vz + sqrt(disc)): no cancellation.

@@ -111,6 +111,22 @@ TEST(RiseTime, TurningPointBelowTarget) {
     EXPECT_DOUBLE_EQ(rise_time(2.0, 4.0, 0.0), 0.5);
 }
 
+TEST(RiseTime, WithoutGravitySameBitsAsTheGeneralRoot) {
+    // rise / vz at g = 0 skips the square root of the general 2 rise / (vz + sqrt(vz^2)): the
+    // same double, since sqrt(fl(vz^2)) = vz exactly, so scenes without gravity keep their
+    // trajectories bit for bit. Random rises and speeds over many decades.
+    const RandomStream random(11, 0);
+    for (std::uint64_t k = 0; k < 100000; ++k) {
+        const RandomBits bits = random.bits(Stream::initial_velocities, k, 0);
+        const double rise = std::ldexp(1.0 + double(bits.word[0] >> 11) * 0x1p-53,
+                                       int(bits.word[1] % 60) - 30);
+        const double vz = std::ldexp(1.0 + double(bits.word[2] >> 11) * 0x1p-53,
+                                     int(bits.word[3] % 60) - 30);
+        const double general = 2.0 * rise / (vz + std::sqrt(vz * vz));
+        ASSERT_EQ(rise_time(rise, vz, 0.0), general) << "rise " << rise << " vz " << vz;
+    }
+}
+
 TEST(RiseTime, SmallRiseNoCancellation) {
     // d = 1e-9, vz = 1, g = 1: the smaller root ~ d / vz; the naive form cancels.
     EXPECT_NEAR(rise_time(1e-9, 1.0, 1.0), 1e-9 * (1 + 0.5e-9), 1e-9 * 8 * eps);
