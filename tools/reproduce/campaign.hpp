@@ -26,6 +26,9 @@ struct CampaignOptions {
     int threads = 1;
     std::uint64_t seed = 1;
     bool quiet = false;
+    // Reduce what the folder holds and run nothing: figures with incomplete ensembles are left
+    // out, and Fig. 11 reports the restitutions that are complete (a long campaign's interim).
+    bool report_only = false;
     int rank = 0, ranks = 1;
     std::function<void()> barrier = [] {}; // waits for every rank
 };

@@ -107,6 +107,15 @@ class Campaign {
         }
         return data_.emplace(name, std::move(d)).first->second;
     }
+    // The scene, or nullptr if a report-only reduction finds its ensembles incomplete.
+    SceneData* scene_if_complete(double r, double g) {
+        if (!options_.report_only) return &scene(r, g);
+        try {
+            return &scene(r, g);
+        } catch (const ConfigError&) {
+            return nullptr;
+        }
+    }
     std::size_t groups() const { return static_cast<std::size_t>(sizes_.groups); }
     double monolayers() const { return sizes_.particles / sizes_.width; }
 
@@ -700,9 +709,14 @@ FigureOutput figure10(Campaign& campaign) {
 FigureOutput figure11(Campaign& campaign) {
     FigureOutput f{11, {}, {}};
     json panels = json::array();
-    std::vector<double> r_list, ratio, ratio_error;
+    std::vector<double> r_list, ratio, ratio_error, pending;
     for (double r : fdr_restitutions()) {
-        SceneData& d = campaign.scene(r, 1e-3);
+        SceneData* found = campaign.scene_if_complete(r, 1e-3);
+        if (!found) {
+            pending.push_back(r);
+            continue;
+        }
+        SceneData& d = *found;
         // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
         const FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
         panels.push_back(p.panel);
@@ -722,7 +736,14 @@ FigureOutput figure11(Campaign& campaign) {
     panels.push_back(
         panel("T_eff / T", "r", "T_eff / T",
               json::array({series("T_eff / T", "points", r_list, ratio, ratio_error)})));
+    if (r_list.empty()) throw ConfigError("figure 11: no restitution has complete ensembles");
     f.data = {{"title", "FDR for r = 0.999 ... 0.99 (g = 1e-3)"}, {"panels", panels}};
+    if (!pending.empty()) {
+        std::string list;
+        for (double r : pending) list += (list.empty() ? "" : ", ") + label_r(r);
+        f.data["pending"] = pending;
+        f.data["title"] = "FDR for r = 0.999 ... 0.99 (g = 1e-3); ensembles incomplete: " + list;
+    }
     return f;
 }
 
@@ -738,7 +759,15 @@ std::vector<FigureOutput> reduce_figures(const CampaignOptions& options) {
         if (!options.figures.empty() && std::find(options.figures.begin(), options.figures.end(),
                                                   figure) == options.figures.end())
             continue;
-        FigureOutput f = reductions[figure - 1](campaign);
+        FigureOutput f;
+        try {
+            f = reductions[figure - 1](campaign);
+        } catch (const ConfigError& e) {
+            if (!options.report_only) throw;
+            if (!options.quiet)
+                std::fprintf(stderr, "[reproduce] figure %d not reduced: %s\n", figure, e.what());
+            continue;
+        }
         f.data["figure"] = figure;
         f.data["scale"] = to_string(options.scale);
         out.push_back(std::move(f));

@@ -106,13 +106,43 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
             ++total;
         }
     md << "\n" << agree << " of " << total << " claims agree.\n\n";
+    if (options.report_only) {
+        // An interim report: say what it leaves out.
+        std::string missing;
+        for (int figure = 1; figure <= 11; ++figure) {
+            const bool wanted = options.figures.empty() ||
+                                std::find(options.figures.begin(), options.figures.end(), figure) !=
+                                    options.figures.end();
+            const bool reduced =
+                std::any_of(figures.begin(), figures.end(),
+                            [&](const FigureOutput& f) { return f.figure == figure; });
+            if (wanted && !reduced)
+                missing += (missing.empty() ? "" : ", ") + std::to_string(figure);
+        }
+        md << "INTERIM (--report-only): reduced from the realizations present; ";
+        md << (missing.empty() ? std::string("every requested figure is complete")
+                               : "not reduced, ensembles incomplete: figure(s) " + missing);
+        for (const FigureOutput& f : figures)
+            if (f.data.contains("pending")) {
+                md << "; figure " << f.figure << " without r =";
+                for (const auto& r : f.data["pending"]) md << " " << r.get<double>();
+            }
+        md << ".\n\n";
+    }
     md << "Figures: ";
     for (const FigureOutput& f : figures)
         md << "[fig" << f.figure << "](fig" << f.figure << ".png) ";
     md << "\n\nStationarity of each scene (two check windows, drift z-scores of K and Z): see "
           "scenes/*/base.json.\n";
     for (const SceneNeeds& n : campaign_needs(options.scale, options.figures)) {
-        const BaseState b = read_base_state(options.out, n.name);
+        BaseState b;
+        try {
+            b = read_base_state(options.out, n.name);
+        } catch (const ConfigError&) {
+            if (!options.report_only) throw;
+            md << "- " << n.name << ": stationary state not reached yet\n";
+            continue;
+        }
         char line[256];
         std::snprintf(line, sizeof line,
                       "- %s: c/g = %.1f, K = %.4g, Z = %.1f, drift z (K, Z) = (%.2f, %.2f), %s "
@@ -123,6 +153,83 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
         md << line;
     }
     return md.str();
+}
+
+// Timings apart from the results, which must not depend on them. A campaign is often run in
+// several sittings (killed, resumed, extended by figures): every completed run is appended, and
+// the events of all the campaign's files are summed, so the cost of what is on disk is known
+// however it was reached.
+void write_timings(const CampaignOptions& options, const CampaignTotals& totals,
+                   const std::vector<int>& figures) {
+    const std::string& out = options.out;
+    nlohmann::json timings;
+    if (std::ifstream in(out + "/timings.json"); in)
+        timings = nlohmann::json::parse(in, nullptr, false);
+    if (!timings.is_object()) timings = nlohmann::json::object();
+    if (!timings.contains("runs")) {
+        nlohmann::json earlier = timings; // a campaign of an older build: its single run
+        timings = {{"runs", nlohmann::json::array()}};
+        if (!earlier.empty()) timings["runs"].push_back(earlier);
+    }
+    timings["runs"].push_back(
+        {{"version", version_string()},
+         {"figures", figures},
+         {"wall_seconds", totals.wall_seconds},
+         {"events_this_run", totals.events},
+         {"tasks_run", totals.tasks_run},
+         {"tasks_skipped", totals.tasks_skipped},
+         {"threads", options.threads},
+         {"ranks", options.ranks},
+         {"events_per_second", totals.events / std::max(totals.wall_seconds, 1e-9)}});
+    double wall_seconds = 0.0;
+    for (const auto& run : timings["runs"]) wall_seconds += run.value("wall_seconds", 0.0);
+    timings["completed_runs_wall_seconds"] = wall_seconds;
+    timings["campaign_events"] = campaign_events(options);
+    write_file_atomically(out + "/timings.json", timings.dump(1) + "\n");
+}
+
+// The figures, claims, report and plots of what the folder holds; after a run that computed
+// something (`totals`) also its timings.
+int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
+                  const std::vector<int>& figures, bool no_plots) {
+    const std::string& out = options.out;
+    const auto outputs = reduce_figures(options);
+    if (outputs.empty()) throw ConfigError(out + ": no requested figure has complete ensembles");
+    std::filesystem::create_directories(out + "/figures");
+    const std::string provenance = provenance_json(options);
+    nlohmann::json claims = nlohmann::json::array();
+    for (const FigureOutput& f : outputs) {
+        nlohmann::json data = f.data;
+        data["provenance"] = nlohmann::json::parse(provenance);
+        write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
+                              data.dump(1) + "\n");
+        for (const Claim& c : f.claims)
+            claims.push_back({{"figure", c.figure},
+                              {"claim", c.claim},
+                              {"paper", c.paper},
+                              {"ours", c.ours},
+                              {"error", c.error},
+                              {"agree", c.agree},
+                              {"criterion", c.criterion}});
+    }
+    write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
+    write_file_atomically(out + "/figures/REPORT.md", report(options, outputs));
+    if (totals) write_timings(options, *totals, figures);
+    if (!no_plots) {
+        const std::string command = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
+                                    "/tools/reproduce/plot_figures.py '" + out + "/figures'";
+        if (std::system(command.c_str()) != 0) {
+            std::cerr << "reproduce: plotting failed (" << command << ")\n";
+            return 3;
+        }
+    }
+    if (!options.quiet && totals)
+        std::fprintf(stderr,
+                     "[reproduce] done: %.3g events in %.0f s (%d tasks run, %d found done); "
+                     "%s/figures/REPORT.md\n",
+                     totals->events, totals->wall_seconds, totals->tasks_run, totals->tasks_skipped,
+                     out.c_str());
+    return 0;
 }
 
 int run(int argc, char** argv, int rank, int ranks, const std::function<void()>& barrier) {
@@ -142,6 +249,9 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     bool no_plots = false;
     app.add_flag("--quiet", options.quiet, "no progress on stderr");
     app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
+    app.add_flag("--report-only", options.report_only,
+                 "run nothing: reduce the realizations present (an interim report; figures with "
+                 "incomplete ensembles are left out, Fig. 11 keeps the complete restitutions)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -174,6 +284,13 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
                       << "; --scale/--seed must match it (or choose another --out)\n";
             return 2;
         }
+    }
+    if (options.report_only) {
+        if (!std::filesystem::exists(stamp_path))
+            throw ConfigError("--report-only: " + stamp_path + " is missing (no campaign in " +
+                              out + ")");
+        if (rank != 0) return 0;
+        return write_outputs(options, nullptr, figures, no_plots);
     }
     barrier();
     if (rank == 0) {
@@ -214,69 +331,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     }
     const CampaignTotals totals = run_campaign(options);
     if (rank != 0) return 0;
-    const auto outputs = reduce_figures(options);
-    std::filesystem::create_directories(out + "/figures");
-    const std::string provenance = provenance_json(options);
-    nlohmann::json claims = nlohmann::json::array();
-    for (const FigureOutput& f : outputs) {
-        nlohmann::json data = f.data;
-        data["provenance"] = nlohmann::json::parse(provenance);
-        write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
-                              data.dump(1) + "\n");
-        for (const Claim& c : f.claims)
-            claims.push_back({{"figure", c.figure},
-                              {"claim", c.claim},
-                              {"paper", c.paper},
-                              {"ours", c.ours},
-                              {"error", c.error},
-                              {"agree", c.agree},
-                              {"criterion", c.criterion}});
-    }
-    write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
-    write_file_atomically(out + "/figures/REPORT.md", report(options, outputs));
-    // Timings apart from the results, which must not depend on them. A campaign is often run in
-    // several sittings (killed, resumed, extended by figures): every completed run is appended,
-    // and the events of all the campaign's files are summed, so the cost of what is on disk is
-    // known however it was reached.
-    nlohmann::json timings;
-    if (std::ifstream in(out + "/timings.json"); in)
-        timings = nlohmann::json::parse(in, nullptr, false);
-    if (!timings.is_object()) timings = nlohmann::json::object();
-    if (!timings.contains("runs")) {
-        nlohmann::json earlier = timings; // a campaign of an older build: its single run
-        timings = {{"runs", nlohmann::json::array()}};
-        if (!earlier.empty()) timings["runs"].push_back(earlier);
-    }
-    timings["runs"].push_back(
-        {{"version", version_string()},
-         {"figures", figures},
-         {"wall_seconds", totals.wall_seconds},
-         {"events_this_run", totals.events},
-         {"tasks_run", totals.tasks_run},
-         {"tasks_skipped", totals.tasks_skipped},
-         {"threads", options.threads},
-         {"ranks", ranks},
-         {"events_per_second", totals.events / std::max(totals.wall_seconds, 1e-9)}});
-    double wall_seconds = 0.0;
-    for (const auto& run : timings["runs"]) wall_seconds += run.value("wall_seconds", 0.0);
-    timings["completed_runs_wall_seconds"] = wall_seconds;
-    timings["campaign_events"] = campaign_events(options);
-    write_file_atomically(out + "/timings.json", timings.dump(1) + "\n");
-    if (!no_plots) {
-        const std::string command = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
-                                    "/tools/reproduce/plot_figures.py '" + out + "/figures'";
-        if (std::system(command.c_str()) != 0) {
-            std::cerr << "reproduce: plotting failed (" << command << ")\n";
-            return 3;
-        }
-    }
-    if (!options.quiet)
-        std::fprintf(stderr,
-                     "[reproduce] done: %.3g events in %.0f s (%d tasks run, %d found done); "
-                     "%s/figures/REPORT.md\n",
-                     totals.events, totals.wall_seconds, totals.tasks_run, totals.tasks_skipped,
-                     out.c_str());
-    return 0;
+    return write_outputs(options, &totals, figures, no_plots);
 }
 
 } // namespace

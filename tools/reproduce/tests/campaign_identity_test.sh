@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A tiny campaign (Fig. 10's scene) gives the same bytes with 1 thread, 2 threads and 2 MPI
 # ranks, and when killed (SIGKILL, at random moments of its master trajectory and of its
-# realizations) and resumed.
+# realizations) and resumed; --report-only reduces it without running anything.
 # Usage: campaign_identity_test.sh REPRODUCE [MPIRUN]
 set -euo pipefail
 reproduce=$1
@@ -22,6 +22,23 @@ same() {
 "$reproduce" "${args[@]}" --threads 2 --out "$work/two"
 same "$work/one" "$work/two"
 echo "1 thread = 2 threads"
+
+# --report-only computes nothing and reduces what is there: Fig. 10 (complete) as the run wrote
+# it, Fig. 11 (none of its scenes run) left out and named, the timings untouched; with one
+# realization gone nothing requested is complete: exit 2.
+cp -r "$work/one" "$work/interim"
+"$reproduce" --scale tiny --figure 10 --figure 11 --no-plots --quiet --report-only --out "$work/interim"
+cmp "$work/one/figures/fig10.json" "$work/interim/figures/fig10.json"
+cmp "$work/one/timings.json" "$work/interim/timings.json"
+grep -q "not reduced, ensembles incomplete: figure(s) 11" "$work/interim/figures/REPORT.md" ||
+  { echo "the interim report does not name figure 11 as incomplete" >&2; exit 1; }
+rm "$work/interim/scenes/r1_g0.01/stationary_0.bin"
+status=0
+"$reproduce" --scale tiny --figure 10 --no-plots --quiet --report-only --out "$work/interim" 2>/dev/null || status=$?
+[ "$status" = 2 ] || { echo "report-only with nothing complete: exit $status, expected 2" >&2; exit 1; }
+[ ! -f "$work/interim/scenes/r1_g0.01/stationary_0.bin" ] ||
+  { echo "report-only ran a realization" >&2; exit 1; }
+echo "report-only: interim reduction as expected"
 
 if [ -n "$mpirun" ]; then
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
