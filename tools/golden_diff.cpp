@@ -1,5 +1,6 @@
 // golden-diff NEW OLD [--mode statistical|tolerance|exact] [--abs A] [--rel R]
-//             [--tolerance COLUMN=ABS,REL]... [--skip COLUMN]... [--z-false-rate P] [--error-blocks R]
+//             [--tolerance COLUMN=ABS,REL]... [--skip COLUMN]... [--partner COLUMN=ERROR]...
+//             [--z-false-rate P] [--error-blocks R] [--edge-nan]
 // Compares every .tsv table of the folder (or file) OLD with the same table in NEW, row by row
 // and column by column, and names each difference. Modes:
 //  exact        the cells must be the same text (bit-identical runs within one build);
@@ -11,6 +12,11 @@
 //               independent blocks (relative sampling error 1/sqrt(2(R-1)), on log(e_new/e_old));
 //               without it, and for every other column, as tolerance. So a run whose trajectory
 //               differs (another compiler, CPU or seed) passes where its statistics agree.
+//               In a checks table (columns power and passed) a power row, the check that a
+//               deliberately wrong input fails, is compared by its `passed` alone: how far the
+//               wrong input lands is not a regression target (its z spreads by ~|z|/sqrt(2R)).
+//               --edge-nan: tables on a data-dependent grid (omega c/g), whose first and last
+//               rows hold data only for some runs, may have NaN on either side in those rows.
 // Exit: 0 same, 1 differences, 2 usage or unreadable input.
 #include <CLI/CLI.hpp>
 
@@ -61,7 +67,11 @@ double parse(const std::string& text) {
 
 // The column holding X's standard error: "error" for "measured", A_error for A_measured (the
 // verify tables' convention), else X_error.
+std::map<std::string, std::string> partner_override; // --partner COLUMN=ERROR
+
 std::string error_partner(const std::string& column) {
+    if (const auto it = partner_override.find(column); it != partner_override.end())
+        return it->second;
     if (column == "measured") return "error";
     const std::string suffix = "_measured";
     if (column.size() > suffix.size() && column.ends_with(suffix))
@@ -85,7 +95,8 @@ int main(int argc, char** argv) {
     std::string new_path, old_path, mode = "statistical";
     double abs_tolerance = 0.0, rel_tolerance = 1e-9, false_rate = 1e-3;
     int error_blocks = 0;
-    std::vector<std::string> tolerances, skips;
+    bool edge_nan = false;
+    std::vector<std::string> tolerances, skips, partners;
     app.add_option("new", new_path, "new output folder or .tsv")->required();
     app.add_option("old", old_path, "golden folder or .tsv")->required();
     app.add_option("--mode", mode, "statistical (default), tolerance or exact")
@@ -94,7 +105,11 @@ int main(int argc, char** argv) {
     app.add_option("--rel", rel_tolerance, "default relative tolerance");
     app.add_option("--tolerance", tolerances, "COLUMN=ABS,REL for one column");
     app.add_option("--skip", skips, "a column not to compare (derived quantities such as z)");
+    app.add_option("--partner", partners,
+                   "COLUMN=ERROR: ERROR holds COLUMN's standard error (when not COLUMN_error)");
     app.add_option("--z-false-rate", false_rate, "statistical mode: total false-failure rate");
+    app.add_flag("--edge-nan", edge_nan,
+                 "the first and last rows may be NaN on one side (a data-dependent grid's ends)");
     app.add_option("--error-blocks", error_blocks,
                    "statistical mode: the errors come from at least R independent blocks "
                    "(compare X_error columns statistically; 0: by tolerance)")
@@ -115,6 +130,14 @@ int main(int argc, char** argv) {
             return 2;
         }
         per_column[t.substr(0, eq)] = {std::stod(t.substr(eq + 1, comma - eq - 1)), std::stod(t.substr(comma + 1))};
+    }
+    for (const auto& p : partners) {
+        const auto eq = p.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == p.size()) {
+            std::fprintf(stderr, "golden-diff: --partner %s: expected COLUMN=ERROR_COLUMN\n", p.c_str());
+            return 2;
+        }
+        partner_override[p.substr(0, eq)] = p.substr(eq + 1);
     }
     const std::set<std::string> skipped(skips.begin(), skips.end());
     std::vector<std::pair<fs::path, fs::path>> pairs;
@@ -168,15 +191,23 @@ int main(int argc, char** argv) {
                 const std::string partner = error_partner(c);
                 if (column_index(partner) >= 0) error_partners.insert(partner);
             }
+            const int power_column = column_index("power"), passed_column = column_index("passed");
             for (std::size_t r = 0; r < golden.cells.size(); ++r) {
+                const bool power_row = power_column >= 0 && passed_column >= 0 &&
+                                       static_cast<std::size_t>(power_column) < golden.cells[r].size() &&
+                                       parse(golden.cells[r][power_column]) == 1.0;
                 for (std::size_t c = 0; c < golden.columns.size(); ++c) {
                     const std::string& column = golden.columns[c];
                     if (skipped.count(column) || c >= golden.cells[r].size() || c >= fresh.cells[r].size()) continue;
+                    if (power_row && static_cast<int>(c) != passed_column && static_cast<int>(c) != power_column)
+                        continue;
                     const std::string &a = fresh.cells[r][c], &b = golden.cells[r][c];
                     ++compared;
                     bool same = true;
                     std::string detail;
                     const double x = parse(a), y = parse(b);
+                    const bool edge = r == 0 || r + 1 == golden.cells.size();
+                    if (edge_nan && edge && (std::isnan(x) || std::isnan(y))) continue;
                     const int error_column = column_index(error_partner(column));
                     if (mode == "exact" || (std::isnan(x) && std::isnan(y) && a == b)) {
                         same = a == b;

@@ -23,13 +23,37 @@ target_link_libraries(verify PRIVATE gfdr_measure CLI11::CLI11 nlohmann_json::nl
 target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every case at quick scale (label verification), then its outputs against golden_data/
-# (label golden): statistical comparison using the stored errors; derived z columns skipped.
+# (label golden): statistical comparison using the stored errors, error columns compared as
+# estimates from the case's smallest number of independent blocks (realizations), derived
+# z columns skipped. Per case, what has no error of its own or sits on a data-dependent grid
+# (tested: every case passes against a run at --seed 2, golden_data/README.md):
+set(golden_args_r1_equilibrium --error-blocks 96 --partner lhs_T0=lhs_error --skip omega_hat
+    --skip chi2_imag_plus --skip chi2_imag_minus)
+set(golden_args_boltzmann_profile --error-blocks 24)
+# Tail bins of ~2 counts: their error estimates spread far more than 1/sqrt(2(R-1)).
+set(golden_args_equipartition_r1 --error-blocks 12 --skip p_vx_error --skip p_vz_error)
+set(golden_args_scaling_collapse_g --error-blocks 24 --skip omega_hat --skip Z_minus_K_over_mg
+    --edge-nan)
+# One row per realization: no error, and another trajectory's realizations are other samples.
+set(golden_args_steady_state_balance --error-blocks 24 --skip wall_force --skip injected_power
+    --skip dissipated_power)
+set(golden_args_stability --error-blocks 48 --skip first_order_nonlinearity)
 foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_g steady_state_balance stability)
   add_test(NAME verify_${case}
     COMMAND verify --case ${case} --quiet --threads 2 --out ${CMAKE_BINARY_DIR}/verify/${case})
   set_tests_properties(verify_${case} PROPERTIES LABELS verification FIXTURES_SETUP verify_${case})
   add_test(NAME golden_${case}
     COMMAND golden-diff ${CMAKE_BINARY_DIR}/verify/${case} ${PROJECT_SOURCE_DIR}/golden_data/${case}
-            --skip z --skip z_score)
+            --skip z --skip z_score ${golden_args_${case}})
   set_tests_properties(golden_${case} PROPERTIES LABELS golden FIXTURES_REQUIRED verify_${case})
+  # On demand (label long, ~10 CPU min): another trajectory (seed 2) must pass the same
+  # comparison, or the golden tests would fail on any other compiler or CPU.
+  add_test(NAME verify_seed2_${case}
+    COMMAND verify --case ${case} --seed 2 --quiet --threads 2
+            --out ${CMAKE_BINARY_DIR}/verify_seed2/${case})
+  set_tests_properties(verify_seed2_${case} PROPERTIES LABELS long FIXTURES_SETUP seed2_${case})
+  add_test(NAME golden_seed2_${case}
+    COMMAND golden-diff ${CMAKE_BINARY_DIR}/verify_seed2/${case}
+            ${PROJECT_SOURCE_DIR}/golden_data/${case} --skip z --skip z_score ${golden_args_${case}})
+  set_tests_properties(golden_seed2_${case} PROPERTIES LABELS long FIXTURES_REQUIRED seed2_${case})
 endforeach()

@@ -50,4 +50,31 @@ expect 0 "$work/small_error.tsv" "$work/old.tsv" --error-blocks 3
 table "$work/grid.tsv" "omega density_measured density_error S S_error" "1.5 0.50 0.01 2.0 0.1" "2 0.40 0.01 1.0 0.1"
 expect 1 "$work/grid.tsv" "$work/old.tsv" --error-blocks 50
 expect 0 "$work/grid.tsv" "$work/old.tsv" --error-blocks 50 --skip omega
+# --partner: lhs_T0's error is lhs_error. 10 errors off is a difference, within errors is not.
+table "$work/p_old.tsv" "omega lhs_T0 lhs_error" "1 0.60 0.02" "2 0.50 0.02"
+table "$work/p_close.tsv" "omega lhs_T0 lhs_error" "1 0.62 0.021" "2 0.49 0.019"
+table "$work/p_far.tsv" "omega lhs_T0 lhs_error" "1 0.80 0.02" "2 0.50 0.02"
+expect 0 "$work/p_close.tsv" "$work/p_old.tsv" --error-blocks 50 --partner lhs_T0=lhs_error
+expect 1 "$work/p_far.tsv" "$work/p_old.tsv" --error-blocks 50 --partner lhs_T0=lhs_error
+expect 2 "$work/p_close.tsv" "$work/p_old.tsv" --partner lhs_T0
+
+# Checks tables: a power row (power = 1) is compared by `passed` alone; a row that stops
+# passing, power or not, is a difference.
+table "$work/c_old.tsv" "measured error expected z threshold power passed" \
+  "0.50 0.01 0.5 0 4.4 0 1" "-593 1 0 -593 7.9 1 1"
+table "$work/c_close.tsv" "measured error expected z threshold power passed" \
+  "0.51 0.01 0.5 1 4.4 0 1" "-4156 1 0 -4156 8.6 1 1"
+table "$work/c_lost.tsv" "measured error expected z threshold power passed" \
+  "0.51 0.01 0.5 1 4.4 0 1" "-2 1 0 -2 8.6 1 0"
+expect 0 "$work/c_close.tsv" "$work/c_old.tsv" --error-blocks 50 --skip z
+expect 1 "$work/c_lost.tsv" "$work/c_old.tsv" --error-blocks 50 --skip z
+grep -q "row 2 column passed" "$work/out" || { echo "did not name the lost power check" >&2; exit 1; }
+
+# --edge-nan: NaN at a data-dependent grid's ends is accepted, in a middle row it is not.
+table "$work/e_old.tsv" "S S_error" "nan nan" "1.0 0.1" "2.0 0.1" "3.0 0.1"
+table "$work/e_ends.tsv" "S S_error" "0.5 0.1" "1.0 0.1" "2.0 0.1" "nan nan"
+table "$work/e_middle.tsv" "S S_error" "nan nan" "nan nan" "2.0 0.1" "3.0 0.1"
+expect 0 "$work/e_ends.tsv" "$work/e_old.tsv" --error-blocks 50 --edge-nan
+expect 1 "$work/e_ends.tsv" "$work/e_old.tsv" --error-blocks 50
+expect 1 "$work/e_middle.tsv" "$work/e_old.tsv" --error-blocks 50 --edge-nan
 echo "golden-diff: all cases behave"
