@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
             }
         }
         const double z_max = inverse_normal_tail(false_rate / (2.0 * std::max<std::size_t>(1, statistical_cells)));
-        std::size_t differences = 0, compared = 0;
+        std::size_t differences = 0, compared = 0, edge_skipped = 0;
         for (std::size_t t = 0; t < tables.size(); ++t) {
             const auto& [fresh, golden] = tables[t];
             const std::string name = pairs[t].second.filename().string();
@@ -202,12 +202,15 @@ int main(int argc, char** argv) {
                     if (power_row && static_cast<int>(c) != passed_column && static_cast<int>(c) != power_column)
                         continue;
                     const std::string &a = fresh.cells[r][c], &b = golden.cells[r][c];
+                    const double x = parse(a), y = parse(b);
+                    const bool edge = r == 0 || r + 1 == golden.cells.size();
+                    if (edge_nan && edge && (std::isnan(x) || std::isnan(y))) {
+                        ++edge_skipped;
+                        continue;
+                    }
                     ++compared;
                     bool same = true;
                     std::string detail;
-                    const double x = parse(a), y = parse(b);
-                    const bool edge = r == 0 || r + 1 == golden.cells.size();
-                    if (edge_nan && edge && (std::isnan(x) || std::isnan(y))) continue;
                     const int error_column = column_index(error_partner(column));
                     if (mode == "exact" || (std::isnan(x) && std::isnan(y) && a == b)) {
                         same = a == b;
@@ -238,8 +241,10 @@ int main(int argc, char** argv) {
                 }
             }
         }
-        std::printf("golden-diff: %zu tables, %zu cells compared (%s mode), %zu differences\n", tables.size(),
+        std::printf("golden-diff: %zu tables, %zu cells compared (%s mode), %zu differences", tables.size(),
                     compared, mode.c_str(), differences);
+        if (edge_nan) std::printf(", %zu NaN end-row cells skipped (--edge-nan)", edge_skipped);
+        std::printf("\n");
         return differences == 0 ? 0 : 1;
     } catch (const std::exception& error) {
         std::fprintf(stderr, "golden-diff: %s\n", error.what());

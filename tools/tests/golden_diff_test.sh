@@ -75,6 +75,9 @@ table "$work/e_old.tsv" "S S_error" "nan nan" "1.0 0.1" "2.0 0.1" "3.0 0.1"
 table "$work/e_ends.tsv" "S S_error" "0.5 0.1" "1.0 0.1" "2.0 0.1" "nan nan"
 table "$work/e_middle.tsv" "S S_error" "nan nan" "nan nan" "2.0 0.1" "3.0 0.1"
 expect 0 "$work/e_ends.tsv" "$work/e_old.tsv" --error-blocks 50 --edge-nan
+# 8 cells, 4 with a NaN on one side skipped: they are not counted as compared.
+grep -q "4 cells compared .*, 4 NaN end-row cells skipped" "$work/out" ||
+  { echo "miscounted the skipped end-row cells:" >&2; cat "$work/out" >&2; exit 1; }
 expect 1 "$work/e_ends.tsv" "$work/e_old.tsv" --error-blocks 50
 expect 1 "$work/e_middle.tsv" "$work/e_old.tsv" --error-blocks 50 --edge-nan
 echo "golden-diff: all cases behave"
