@@ -39,8 +39,8 @@ class CellGrid {
         auto column = static_cast<std::int64_t>(std::floor(x / cell_width_));
         column = std::clamp<std::int64_t>(column, 0, columns_ - 1);
         const double row_real = std::floor(z / cell_height_);
-        const auto row = row_real >= rows_ - 1 ? rows_ - 1
-                                               : static_cast<std::uint32_t>(std::max(0.0, row_real));
+        const auto row =
+            row_real >= rows_ - 1 ? rows_ - 1 : static_cast<std::uint32_t>(std::max(0.0, row_real));
         return cell(static_cast<std::uint32_t>(column), row);
     }
 
@@ -55,8 +55,10 @@ class CellGrid {
         head_[cell] = particle;
     }
     void remove(std::uint32_t particle, std::uint32_t cell) {
-        if (previous_[particle] != none) next_[previous_[particle]] = next_[particle];
-        else head_[cell] = next_[particle];
+        if (previous_[particle] != none)
+            next_[previous_[particle]] = next_[particle];
+        else
+            head_[cell] = next_[particle];
         if (next_[particle] != none) previous_[next_[particle]] = previous_[particle];
     }
 

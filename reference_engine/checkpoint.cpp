@@ -12,7 +12,9 @@ namespace {
 
 constexpr char magic[8] = {'G', 'F', 'D', 'R', 'C', 'K', 'P', 'T'};
 
-std::uint64_t checksum(const char* data, std::size_t size) { return checkpoint_checksum(data, size); }
+std::uint64_t checksum(const char* data, std::size_t size) {
+    return checkpoint_checksum(data, size);
+}
 
 class ByteWriter {
   public:
@@ -53,7 +55,8 @@ class ByteReader {
     std::vector<T> get_vector(std::uint64_t expected_size) {
         const auto size = get<std::uint64_t>();
         if (size != expected_size) corrupt("array of " + std::to_string(size) + " entries");
-        if (size > (end_ - offset_) / sizeof(T)) corrupt("truncated"); // no overflow of size * sizeof(T)
+        if (size > (end_ - offset_) / sizeof(T))
+            corrupt("truncated"); // no overflow of size * sizeof(T)
         std::vector<T> values(size);
         if (size > 0) std::memcpy(values.data(), bytes_.data() + offset_, size * sizeof(T));
         offset_ += size * sizeof(T);
@@ -130,9 +133,11 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
     out.put(checkpoint.run_start);
     out.put<std::uint64_t>(checkpoint.samples.size());
     for (const SystemSample& sample : checkpoint.samples)
-        for (const double v : {sample.time, sample.Z, sample.Vz, sample.K, sample.Kx, sample.Kz}) out.put(v);
+        for (const double v : {sample.time, sample.Z, sample.Vz, sample.K, sample.Kx, sample.Kz})
+            out.put(v);
     out.put(checkpoint.profile.samples);
-    for (const auto* sums : {&checkpoint.profile.count, &checkpoint.profile.vx2, &checkpoint.profile.vz2})
+    for (const auto* sums :
+         {&checkpoint.profile.count, &checkpoint.profile.vx2, &checkpoint.profile.vz2})
         out.put_vector(*sums);
     out.put(checksum(out.bytes().data(), out.bytes().size()));
     return std::move(out.bytes());
@@ -153,7 +158,8 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
     std::uint64_t stored;
     std::memcpy(&stored, bytes.data() + body, sizeof(stored));
     if (stored != checksum(bytes.data(), body))
-        throw ConfigError(source + ": corrupt checkpoint (checksum mismatch: truncated or damaged)");
+        throw ConfigError(source +
+                          ": corrupt checkpoint (checksum mismatch: truncated or damaged)");
 
     ByteReader in(bytes, body, source);
     Checkpoint checkpoint;

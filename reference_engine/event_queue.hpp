@@ -29,8 +29,10 @@ class HeapQueue {
     void update(std::uint32_t i, double t) {
         const double old = time_[i];
         time_[i] = t;
-        if (event_before(t, i, old, i)) sift_up(position_[i]);
-        else sift_down(position_[i]);
+        if (event_before(t, i, old, i))
+            sift_up(position_[i]);
+        else
+            sift_down(position_[i]);
     }
 
   private:

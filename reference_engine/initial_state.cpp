@@ -28,12 +28,12 @@ DiskArrays random_initial_state(const Scene& scene) {
     const double spacing_x = scene.width / static_cast<double>(columns);
     const std::uint64_t rows = (n + columns - 1) / columns;
     if (spacing_x < 1.0 || rows > max_rows)
-        throw ConfigError(scene.source + ": system.particles = " + std::to_string(n) +
-                          ": cannot place that many disks without overlap in the initial band " +
-                          "(valid range [1, " +
-                          std::to_string(static_cast<std::uint64_t>(std::floor(scene.width)) *
-                                         max_rows) +
-                          "]); lower initial.area_fraction or the number of disks");
+        throw ConfigError(
+            scene.source + ": system.particles = " + std::to_string(n) +
+            ": cannot place that many disks without overlap in the initial band " +
+            "(valid range [1, " +
+            std::to_string(static_cast<std::uint64_t>(std::floor(scene.width)) * max_rows) +
+            "]); lower initial.area_fraction or the number of disks");
     const double spacing_z =
         rows > 1 ? std::min(height / static_cast<double>(rows - 1), std::max(1.0, target_spacing))
                  : 0.0;
@@ -76,7 +76,8 @@ DiskArrays random_initial_state(const Scene& scene) {
         // the bottom wall never changes v_x, so it stays zero.
         if (k % 2 == 0)
             disks.vx[k] = k + 1 < n ? thermal_speed * standard_normal(v.word[2], v.word[3]) : 0.0;
-        else disks.vx[k] = -disks.vx[k - 1];
+        else
+            disks.vx[k] = -disks.vx[k - 1];
     }
     return disks;
 }

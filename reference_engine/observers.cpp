@@ -9,9 +9,9 @@ void ProfileAccumulator::record(const Engine& engine) {
     ++samples_;
     engine.for_each_disk([&](double, double z, double vx, double vz) {
         const double bin_real = std::floor(std::max(0.0, z) / bin_width_);
-        const std::size_t bin =
-            bin_real >= static_cast<double>(max_bins_ - 1) ? max_bins_ - 1
-                                                            : static_cast<std::size_t>(bin_real);
+        const std::size_t bin = bin_real >= static_cast<double>(max_bins_ - 1)
+                                    ? max_bins_ - 1
+                                    : static_cast<std::size_t>(bin_real);
         if (bin >= count_.size()) {
             count_.resize(bin + 1, 0.0);
             vx2_.resize(bin + 1, 0.0);

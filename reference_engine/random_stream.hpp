@@ -13,7 +13,11 @@
 namespace gfdr {
 
 // Named streams: one per purpose, so that adding draws to one never shifts another.
-enum class Stream : std::uint64_t { initial_positions = 1, initial_velocities = 2, thermal_wall = 3 };
+enum class Stream : std::uint64_t {
+    initial_positions = 1,
+    initial_velocities = 2,
+    thermal_wall = 3
+};
 
 struct RandomBits {
     std::uint64_t word[4];
@@ -24,8 +28,8 @@ class RandomStream {
     RandomStream(std::uint64_t seed, std::uint64_t realization) : key_{{seed, realization}} {}
 
     RandomBits bits(Stream stream, std::uint64_t particle, std::uint64_t draw) const {
-        const r123::Philox4x64::ctr_type counter{{static_cast<std::uint64_t>(stream), particle,
-                                                  draw, 0}};
+        const r123::Philox4x64::ctr_type counter{
+            {static_cast<std::uint64_t>(stream), particle, draw, 0}};
         const auto out = r123::Philox4x64{}(counter, key_);
         return {{out.v[0], out.v[1], out.v[2], out.v[3]}};
     }

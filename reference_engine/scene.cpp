@@ -27,13 +27,20 @@ std::string format_number(double value) {
 
 std::string describe(const toml::node& node) {
     std::ostringstream out;
-    if (node.is_string()) out << '"' << node.as_string()->get() << '"';
-    else if (node.is_table()) out << "(a table)";
-    else if (node.is_array()) out << "(an array)";
-    else if (node.is_integer()) out << node.as_integer()->get();
-    else if (auto d = node.value<double>()) out << format_number(*d);
-    else if (auto b = node.value<bool>()) out << (*b ? "true" : "false");
-    else out << "(a date or time)";
+    if (node.is_string())
+        out << '"' << node.as_string()->get() << '"';
+    else if (node.is_table())
+        out << "(a table)";
+    else if (node.is_array())
+        out << "(an array)";
+    else if (node.is_integer())
+        out << node.as_integer()->get();
+    else if (auto d = node.value<double>())
+        out << format_number(*d);
+    else if (auto b = node.value<bool>())
+        out << (*b ? "true" : "false");
+    else
+        out << "(a date or time)";
     return out.str();
 }
 
@@ -121,8 +128,9 @@ class SceneReader {
             const std::string table(name.str());
             auto known = known_.find(table);
             if (known == known_.end()) {
-                fail(table, describe(node), "unknown table (known: system, initial, run, "
-                                             "gravity_step, collapse, numerics)");
+                fail(table, describe(node),
+                     "unknown table (known: system, initial, run, "
+                     "gravity_step, collapse, numerics)");
                 continue;
             }
             if (!node.is_table()) {
@@ -248,8 +256,8 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     } catch (const toml::parse_error& error) {
         const auto& where = error.source().begin;
         throw ConfigError(source + ":" + std::to_string(where.line) + ":" +
-                          std::to_string(where.column) + ": malformed TOML: " +
-                          std::string(error.description()));
+                          std::to_string(where.column) +
+                          ": malformed TOML: " + std::string(error.description()));
     }
     for (const auto& change : overrides) apply_override(root, change, source);
 
@@ -264,9 +272,13 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     read.number("system", "restitution", scene.restitution, 0.0, 1.0, true, false);
     read.number("system", "wall_temperature", scene.wall_temperature, 0.0, 1e6, true, false);
     if (auto wall = read.text("system", "bottom_wall")) {
-        if (*wall == "thermal") scene.bottom_wall = BottomWall::thermal;
-        else if (*wall == "elastic") scene.bottom_wall = BottomWall::elastic;
-        else read.fail("system.bottom_wall", '"' + *wall + '"', "expected \"thermal\" or \"elastic\"");
+        if (*wall == "thermal")
+            scene.bottom_wall = BottomWall::thermal;
+        else if (*wall == "elastic")
+            scene.bottom_wall = BottomWall::elastic;
+        else
+            read.fail("system.bottom_wall", '"' + *wall + '"',
+                      "expected \"thermal\" or \"elastic\"");
     }
     double top = 0.0;
     if (read.find("system", "top_wall_height")) {
@@ -323,8 +335,9 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     read.throw_if_problems();
 
     if (scene.gravity == 0.0 && !scene.top_wall_height)
-        read.fail("system.gravity", "0", "g = 0 needs a top wall (system.top_wall_height), "
-                                         "or the disks fly away: valid range (0, 1e3]");
+        read.fail("system.gravity", "0",
+                  "g = 0 needs a top wall (system.top_wall_height), "
+                  "or the disks fly away: valid range (0, 1e3]");
     const double cell_size = cell_size_for(scene); // the automatic size always fits
     if (scene.width < 4.0 * cell_size)
         read.fail(
@@ -386,12 +399,13 @@ Scene load_scene(const std::string& path, const std::vector<SceneOverride>& over
 }
 
 std::string scene_to_toml(const Scene& scene) {
-    toml::table system{{"particles", scene.particles},
-                       {"width", scene.width},
-                       {"gravity", scene.gravity},
-                       {"restitution", scene.restitution},
-                       {"wall_temperature", scene.wall_temperature},
-                       {"bottom_wall", scene.bottom_wall == BottomWall::thermal ? "thermal" : "elastic"}};
+    toml::table system{
+        {"particles", scene.particles},
+        {"width", scene.width},
+        {"gravity", scene.gravity},
+        {"restitution", scene.restitution},
+        {"wall_temperature", scene.wall_temperature},
+        {"bottom_wall", scene.bottom_wall == BottomWall::thermal ? "thermal" : "elastic"}};
     if (scene.top_wall_height) system.insert("top_wall_height", *scene.top_wall_height);
     toml::table initial{{"area_fraction", scene.initial_area_fraction}};
     if (!scene.initial_checkpoint.empty()) initial.insert("checkpoint", scene.initial_checkpoint);
@@ -407,8 +421,8 @@ std::string scene_to_toml(const Scene& scene) {
     root.insert("collapse", toml::table{{"tc_model_time", scene.tc_model_time},
                                         {"watchdog_interval", scene.watchdog_interval},
                                         {"watchdog_collisions", scene.watchdog_collisions}});
-    root.insert("numerics", toml::table{{"cell_size", scene.cell_size},
-                                        {"grid_height", scene.grid_height}});
+    root.insert("numerics",
+                toml::table{{"cell_size", scene.cell_size}, {"grid_height", scene.grid_height}});
     std::ostringstream out;
     out << root;
     return out.str();

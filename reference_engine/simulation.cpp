@@ -30,8 +30,8 @@ nlohmann::json scene_json(const Scene& scene) {
     j["restitution"] = scene.restitution;
     j["wall_temperature"] = scene.wall_temperature;
     j["bottom_wall"] = scene.bottom_wall == BottomWall::thermal ? "thermal" : "elastic";
-    j["top_wall_height"] = scene.top_wall_height ? nlohmann::json(*scene.top_wall_height)
-                                                 : nlohmann::json(nullptr);
+    j["top_wall_height"] =
+        scene.top_wall_height ? nlohmann::json(*scene.top_wall_height) : nlohmann::json(nullptr);
     j["initial_area_fraction"] = scene.initial_area_fraction;
     j["initial_checkpoint"] = scene.initial_checkpoint;
     j["duration"] = scene.duration;
@@ -73,8 +73,8 @@ std::string timeseries_text(const Scene& scene, const RunResult& run) {
         << "# K, Kx, Kz: kinetic energy per disk, total and x, z parts [k_B T0]\n"
         << "time\tZ\tVz\tK\tKx\tKz\n";
     for (const SystemSample& s : run.timeseries.rows())
-        out << number(s.time) << '\t' << number(s.Z) << '\t' << number(s.Vz) << '\t'
-            << number(s.K) << '\t' << number(s.Kx) << '\t' << number(s.Kz) << '\n';
+        out << number(s.time) << '\t' << number(s.Z) << '\t' << number(s.Vz) << '\t' << number(s.K)
+            << '\t' << number(s.Kx) << '\t' << number(s.Kz) << '\n';
     return out.str();
 }
 
@@ -127,8 +127,12 @@ std::string summary_text(const Scene& scene, const RunResult& run) {
         vz2 += s.Vz * s.Vz;
     }
     const double n = rows.empty() ? 1.0 : static_cast<double>(rows.size());
-    j["means"] = {{"K", k / n},           {"Kx", kx / n}, {"Kz", kz / n},
-                  {"Z", z / n},           {"Vz", vz / n}, {"Vz2", vz2 / n},
+    j["means"] = {{"K", k / n},
+                  {"Kx", kx / n},
+                  {"Kz", kz / n},
+                  {"Z", z / n},
+                  {"Vz", vz / n},
+                  {"Vz2", vz2 / n},
                   {"K_COMz", 0.5 * scene.particles * vz2 / n}};
     j["samples"] = rows.size();
     j["start_time"] = run.start_time;
@@ -152,8 +156,8 @@ Engine branch_engine(const Scene& scene, const EngineState& s) {
     if (s.x.size() != static_cast<std::size_t>(scene.particles))
         throw ConfigError(scene.source + ": the starting state holds " +
                           std::to_string(s.x.size()) + " disks: valid range [" +
-                          std::to_string(scene.particles) + ", " +
-                          std::to_string(scene.particles) + "] (system.particles)");
+                          std::to_string(scene.particles) + ", " + std::to_string(scene.particles) +
+                          "] (system.particles)");
     // Bring every disk to the state's clock, and restart time at 0.
     std::vector<double> x(s.x.size()), z(s.x.size()), vx(s.x.size()), vz(s.x.size());
     for (std::size_t i = 0; i < s.x.size(); ++i) {
@@ -205,17 +209,21 @@ RunResult run_simulation(Engine& engine, std::uint64_t first_sample, bool quiet,
         engine.advance_to(static_cast<double>(k) * scene.sample_interval);
         run.timeseries.record(engine);
         run.profile.record(engine);
-        if (control.checkpoint_every > 0 && seconds_since(last_checkpoint) > control.checkpoint_every) {
+        if (control.checkpoint_every > 0 &&
+            seconds_since(last_checkpoint) > control.checkpoint_every) {
             last_checkpoint = Clock::now();
-            Checkpoint checkpoint{scene_to_toml(scene), k + 1, engine.state(), true, run.start_time,
-                                  run.timeseries.rows(), run.profile.sums()};
+            Checkpoint checkpoint{scene_to_toml(scene), k + 1,
+                                  engine.state(),       true,
+                                  run.start_time,       run.timeseries.rows(),
+                                  run.profile.sums()};
             control.save(checkpoint);
         }
         if (!quiet && seconds_since(last_report) > 2.0) {
             last_report = Clock::now();
             const double elapsed = seconds_since(wall_start);
             const double done = engine.time() - run.start_time;
-            const double rate = static_cast<double>(engine.counts().events - first_events) / elapsed;
+            const double rate =
+                static_cast<double>(engine.counts().events - first_events) / elapsed;
             const double eta = done > 0 ? elapsed * (scene.duration - done) / done : 0.0;
             std::fprintf(stderr, "\r[simulate] t = %.6g / %.6g  %.3g events/s  ETA %.0f s   ",
                          engine.time(), end, rate, eta);
@@ -241,7 +249,8 @@ void write_run_directory(const std::string& directory, const Scene& scene, const
     std::error_code error;
     fs::create_directories(dir, error);
     if (error || !fs::is_directory(dir))
-        throw ConfigError(directory + ": cannot create the output folder (" + error.message() + ")");
+        throw ConfigError(directory + ": cannot create the output folder (" + error.message() +
+                          ")");
     const std::pair<const char*, std::string> files[] = {
         {"timeseries.tsv", timeseries_text(scene, run)},
         {"profile.tsv", profile_text(scene, run)},
@@ -249,16 +258,19 @@ void write_run_directory(const std::string& directory, const Scene& scene, const
         {"summary.json", summary_text(scene, run)},
     };
     try {
-        for (const auto& [name, text] : files) write_file(dir / (std::string(".") + name + ".tmp"), text);
+        for (const auto& [name, text] : files)
+            write_file(dir / (std::string(".") + name + ".tmp"), text);
     } catch (const ConfigError&) {
         // Nothing half-written stays behind (a full disk, a vanished folder).
-        for (const auto& [name, text] : files) fs::remove(dir / (std::string(".") + name + ".tmp"), error);
+        for (const auto& [name, text] : files)
+            fs::remove(dir / (std::string(".") + name + ".tmp"), error);
         throw;
     }
     for (const auto& [name, text] : files) {
         fs::rename(dir / (std::string(".") + name + ".tmp"), dir / name, error);
-        if (error) throw ConfigError((dir / name).string() + ": cannot rename into place (" +
-                                     error.message() + ")");
+        if (error)
+            throw ConfigError((dir / name).string() + ": cannot rename into place (" +
+                              error.message() + ")");
     }
 }
 

@@ -51,8 +51,10 @@ Table read_table(const fs::path& path) {
     Table table;
     for (std::string line; std::getline(in, line);) {
         if (line.empty() || line[0] == '#') continue;
-        if (table.columns.empty()) table.columns = split_tabs(line);
-        else table.cells.push_back(split_tabs(line));
+        if (table.columns.empty())
+            table.columns = split_tabs(line);
+        else
+            table.cells.push_back(split_tabs(line));
     }
     return table;
 }
@@ -126,15 +128,18 @@ int main(int argc, char** argv) {
     for (const auto& t : tolerances) {
         const auto eq = t.find('='), comma = t.find(',');
         if (eq == std::string::npos || comma == std::string::npos || comma < eq) {
-            std::fprintf(stderr, "golden-diff: --tolerance %s: expected COLUMN=ABS,REL\n", t.c_str());
+            std::fprintf(stderr, "golden-diff: --tolerance %s: expected COLUMN=ABS,REL\n",
+                         t.c_str());
             return 2;
         }
-        per_column[t.substr(0, eq)] = {std::stod(t.substr(eq + 1, comma - eq - 1)), std::stod(t.substr(comma + 1))};
+        per_column[t.substr(0, eq)] = {std::stod(t.substr(eq + 1, comma - eq - 1)),
+                                       std::stod(t.substr(comma + 1))};
     }
     for (const auto& p : partners) {
         const auto eq = p.find('=');
         if (eq == std::string::npos || eq == 0 || eq + 1 == p.size()) {
-            std::fprintf(stderr, "golden-diff: --partner %s: expected COLUMN=ERROR_COLUMN\n", p.c_str());
+            std::fprintf(stderr, "golden-diff: --partner %s: expected COLUMN=ERROR_COLUMN\n",
+                         p.c_str());
             return 2;
         }
         partner_override[p.substr(0, eq)] = p.substr(eq + 1);
@@ -162,11 +167,13 @@ int main(int argc, char** argv) {
             const Table& old_table = tables.back().second;
             for (const auto& column : old_table.columns) {
                 const std::string partner = error_partner(column);
-                if (std::find(old_table.columns.begin(), old_table.columns.end(), partner) != old_table.columns.end())
+                if (std::find(old_table.columns.begin(), old_table.columns.end(), partner) !=
+                    old_table.columns.end())
                     statistical_cells += old_table.cells.size() * (error_blocks > 1 ? 2 : 1);
             }
         }
-        const double z_max = inverse_normal_tail(false_rate / (2.0 * std::max<std::size_t>(1, statistical_cells)));
+        const double z_max =
+            inverse_normal_tail(false_rate / (2.0 * std::max<std::size_t>(1, statistical_cells)));
         std::size_t differences = 0, compared = 0, edge_skipped = 0;
         for (std::size_t t = 0; t < tables.size(); ++t) {
             const auto& [fresh, golden] = tables[t];
@@ -177,13 +184,15 @@ int main(int argc, char** argv) {
                 continue;
             }
             if (fresh.cells.size() != golden.cells.size()) {
-                std::printf("%s: %zu rows, golden has %zu\n", name.c_str(), fresh.cells.size(), golden.cells.size());
+                std::printf("%s: %zu rows, golden has %zu\n", name.c_str(), fresh.cells.size(),
+                            golden.cells.size());
                 ++differences;
                 continue;
             }
             auto column_index = [&](const std::string& c) {
                 const auto it = std::find(golden.columns.begin(), golden.columns.end(), c);
-                return it == golden.columns.end() ? -1 : static_cast<int>(it - golden.columns.begin());
+                return it == golden.columns.end() ? -1
+                                                  : static_cast<int>(it - golden.columns.begin());
             };
             // Columns that are the error partner of another column of this table.
             std::set<std::string> error_partners;
@@ -193,13 +202,17 @@ int main(int argc, char** argv) {
             }
             const int power_column = column_index("power"), passed_column = column_index("passed");
             for (std::size_t r = 0; r < golden.cells.size(); ++r) {
-                const bool power_row = power_column >= 0 && passed_column >= 0 &&
-                                       static_cast<std::size_t>(power_column) < golden.cells[r].size() &&
-                                       parse(golden.cells[r][power_column]) == 1.0;
+                const bool power_row =
+                    power_column >= 0 && passed_column >= 0 &&
+                    static_cast<std::size_t>(power_column) < golden.cells[r].size() &&
+                    parse(golden.cells[r][power_column]) == 1.0;
                 for (std::size_t c = 0; c < golden.columns.size(); ++c) {
                     const std::string& column = golden.columns[c];
-                    if (skipped.count(column) || c >= golden.cells[r].size() || c >= fresh.cells[r].size()) continue;
-                    if (power_row && static_cast<int>(c) != passed_column && static_cast<int>(c) != power_column)
+                    if (skipped.count(column) || c >= golden.cells[r].size() ||
+                        c >= fresh.cells[r].size())
+                        continue;
+                    if (power_row && static_cast<int>(c) != passed_column &&
+                        static_cast<int>(c) != power_column)
                         continue;
                     const std::string &a = fresh.cells[r][c], &b = golden.cells[r][c];
                     const double x = parse(a), y = parse(b);
@@ -214,35 +227,45 @@ int main(int argc, char** argv) {
                     const int error_column = column_index(error_partner(column));
                     if (mode == "exact" || (std::isnan(x) && std::isnan(y) && a == b)) {
                         same = a == b;
-                    } else if (mode == "statistical" && error_blocks > 1 && error_partners.count(column)) {
+                    } else if (mode == "statistical" && error_blocks > 1 &&
+                               error_partners.count(column)) {
                         // log of a standard-error estimate from R blocks: sd 1/sqrt(2(R-1)).
                         const double sd = std::sqrt(2.0) / std::sqrt(2.0 * (error_blocks - 1));
-                        const double z = (x > 0.0 && y > 0.0) ? std::log(x / y) / sd : (x == y ? 0.0 : std::numeric_limits<double>::infinity());
+                        const double z =
+                            (x > 0.0 && y > 0.0)
+                                ? std::log(x / y) / sd
+                                : (x == y ? 0.0 : std::numeric_limits<double>::infinity());
                         same = x == y || std::fabs(z) <= z_max || (std::isnan(x) && std::isnan(y));
-                        detail = "error estimates, log ratio z = " + std::to_string(z) + ", threshold " +
-                                 std::to_string(z_max);
+                        detail = "error estimates, log ratio z = " + std::to_string(z) +
+                                 ", threshold " + std::to_string(z_max);
                     } else if (mode == "statistical" && error_column >= 0) {
-                        const double ex = parse(fresh.cells[r][error_column]), ey = parse(golden.cells[r][error_column]);
+                        const double ex = parse(fresh.cells[r][error_column]),
+                                     ey = parse(golden.cells[r][error_column]);
                         const double z = (x - y) / std::hypot(ex, ey);
                         same = x == y || std::fabs(z) <= z_max || (std::isnan(x) && std::isnan(y));
-                        detail = "z = " + std::to_string(z) + ", threshold " + std::to_string(z_max);
+                        detail =
+                            "z = " + std::to_string(z) + ", threshold " + std::to_string(z_max);
                     } else {
-                        const auto tol = per_column.count(column) ? per_column[column]
-                                                                  : std::pair{abs_tolerance, rel_tolerance};
-                        same = a == b || std::fabs(x - y) <= tol.first + tol.second * std::fabs(y) ||
+                        const auto tol = per_column.count(column)
+                                             ? per_column[column]
+                                             : std::pair{abs_tolerance, rel_tolerance};
+                        same = a == b ||
+                               std::fabs(x - y) <= tol.first + tol.second * std::fabs(y) ||
                                (std::isnan(x) && std::isnan(y));
-                        detail = "tolerance " + std::to_string(tol.first) + " + " + std::to_string(tol.second) + " |old|";
+                        detail = "tolerance " + std::to_string(tol.first) + " + " +
+                                 std::to_string(tol.second) + " |old|";
                     }
                     if (!same) {
                         ++differences;
-                        std::printf("%s row %zu column %s: new %s, golden %s (%s)\n", name.c_str(), r + 1,
-                                    column.c_str(), a.c_str(), b.c_str(), detail.empty() ? "exact" : detail.c_str());
+                        std::printf("%s row %zu column %s: new %s, golden %s (%s)\n", name.c_str(),
+                                    r + 1, column.c_str(), a.c_str(), b.c_str(),
+                                    detail.empty() ? "exact" : detail.c_str());
                     }
                 }
             }
         }
-        std::printf("golden-diff: %zu tables, %zu cells compared (%s mode), %zu differences", tables.size(),
-                    compared, mode.c_str(), differences);
+        std::printf("golden-diff: %zu tables, %zu cells compared (%s mode), %zu differences",
+                    tables.size(), compared, mode.c_str(), differences);
         if (edge_nan) std::printf(", %zu NaN end-row cells skipped (--edge-nan)", edge_skipped);
         std::printf("\n");
         return differences == 0 ? 0 : 1;

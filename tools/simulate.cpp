@@ -21,7 +21,9 @@ namespace {
 // SIGINT/SIGTERM: finish the current sample, write the outputs and a final checkpoint, exit
 // with 128 + the signal number (the shell convention), naming how to continue.
 volatile std::sig_atomic_t stop_signal = 0;
-extern "C" void request_stop(int signal_number) { stop_signal = signal_number; }
+extern "C" void request_stop(int signal_number) {
+    stop_signal = signal_number;
+}
 
 } // namespace
 
@@ -34,8 +36,10 @@ int main(int argc, char** argv) {
     app.add_option("scene", scene_path, "scene file (TOML)");
     app.add_option("--restart", restart_path, "continue from this checkpoint.bin");
     app.add_option("--set", assignments, "override a scene field: table.key=value");
-    app.add_option("--resume", resume_dir, "continue the run in this folder from its in-progress checkpoint");
-    app.add_option("--checkpoint-every", checkpoint_every, "in-progress checkpoint every S wall seconds")
+    app.add_option("--resume", resume_dir,
+                   "continue the run in this folder from its in-progress checkpoint");
+    app.add_option("--checkpoint-every", checkpoint_every,
+                   "in-progress checkpoint every S wall seconds")
         ->check(CLI::PositiveNumber);
     app.add_option("--out", out_dir, "output folder (default: the --resume folder)");
     app.add_flag("--quiet", quiet, "no progress on stderr");
@@ -51,18 +55,20 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, request_stop);
     auto finish = [&](const gfdr::RunResult& run, double duration) {
         if (!run.stopped) return 0;
-        std::fprintf(stderr,
-                     "simulate: stopped by signal %d at t = %.17g; continue with: simulate --restart "
-                     "%s/checkpoint.bin --set run.duration=%.17g --out DIR\n",
-                     static_cast<int>(stop_signal), run.end_time, out_dir.c_str(),
-                     run.start_time + duration - run.end_time);
+        std::fprintf(
+            stderr,
+            "simulate: stopped by signal %d at t = %.17g; continue with: simulate --restart "
+            "%s/checkpoint.bin --set run.duration=%.17g --out DIR\n",
+            static_cast<int>(stop_signal), run.end_time, out_dir.c_str(),
+            run.start_time + duration - run.end_time);
         return 128 + static_cast<int>(stop_signal);
     };
     try {
         if (!resume_dir.empty() && out_dir.empty()) out_dir = resume_dir;
         if (out_dir.empty()) throw gfdr::ConfigError("--out is required");
         if (int(!scene_path.empty()) + int(!restart_path.empty()) + int(!resume_dir.empty()) != 1)
-            throw gfdr::ConfigError("give one of: a scene file, --restart CHECKPOINT, --resume DIR");
+            throw gfdr::ConfigError(
+                "give one of: a scene file, --restart CHECKPOINT, --resume DIR");
         gfdr::RunControl control;
         control.stop = &stop_signal;
         control.checkpoint_every = checkpoint_every;
@@ -70,29 +76,38 @@ int main(int argc, char** argv) {
             // Written to a temporary name and renamed: a kill never leaves half a checkpoint.
             std::error_code error;
             std::filesystem::create_directories(out_dir, error);
-            if (error) throw gfdr::ConfigError(out_dir + ": cannot create the output folder (" + error.message() + ")");
+            if (error)
+                throw gfdr::ConfigError(out_dir + ": cannot create the output folder (" +
+                                        error.message() + ")");
             const std::filesystem::path path = std::filesystem::path(out_dir) / "checkpoint.bin";
             const std::filesystem::path temporary = path.string() + ".tmp";
             const std::string bytes = gfdr::serialize_checkpoint(checkpoint);
             {
                 std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
                 out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-                if (!out) throw gfdr::ConfigError(temporary.string() + ": cannot write the checkpoint");
+                if (!out)
+                    throw gfdr::ConfigError(temporary.string() + ": cannot write the checkpoint");
             }
             std::filesystem::rename(temporary, path, error);
-            if (error) throw gfdr::ConfigError(path.string() + ": cannot write the checkpoint (" + error.message() + ")");
+            if (error)
+                throw gfdr::ConfigError(path.string() + ": cannot write the checkpoint (" +
+                                        error.message() + ")");
         };
         if (!resume_dir.empty()) {
             if (!assignments.empty())
-                throw gfdr::ConfigError("--resume continues a run exactly as it was: --set is not allowed");
+                throw gfdr::ConfigError(
+                    "--resume continues a run exactly as it was: --set is not allowed");
             const std::string path = resume_dir + "/checkpoint.bin";
             gfdr::Checkpoint checkpoint = gfdr::read_checkpoint(path);
             if (!checkpoint.in_progress)
-                throw gfdr::ConfigError(path + ": the run is complete (use --restart to extend it)");
-            const gfdr::Scene scene = gfdr::parse_scene(checkpoint.scene_toml, path + " (embedded scene)");
+                throw gfdr::ConfigError(path +
+                                        ": the run is complete (use --restart to extend it)");
+            const gfdr::Scene scene =
+                gfdr::parse_scene(checkpoint.scene_toml, path + " (embedded scene)");
             gfdr::Engine engine(scene, checkpoint.state);
             control.resume = &checkpoint;
-            const gfdr::RunResult run = gfdr::run_simulation(engine, checkpoint.next_sample, quiet, control);
+            const gfdr::RunResult run =
+                gfdr::run_simulation(engine, checkpoint.next_sample, quiet, control);
             gfdr::write_run_directory(out_dir, scene, run);
             return finish(run, scene.duration);
         }
@@ -108,9 +123,8 @@ int main(int argc, char** argv) {
                                             ": a restart can change only run.duration, "
                                             "run.sample_interval and run.profile_bin_width");
             gfdr::Checkpoint checkpoint = gfdr::read_checkpoint(restart_path);
-            const gfdr::Scene scene =
-                gfdr::parse_scene(checkpoint.scene_toml, restart_path + " (embedded scene)",
-                                  overrides);
+            const gfdr::Scene scene = gfdr::parse_scene(
+                checkpoint.scene_toml, restart_path + " (embedded scene)", overrides);
             gfdr::Engine engine(scene, std::move(checkpoint.state));
             const gfdr::RunResult run =
                 gfdr::run_simulation(engine, checkpoint.next_sample, quiet, control);

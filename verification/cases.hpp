@@ -22,8 +22,8 @@ struct CaseOptions {
 
 struct CaseInfo {
     std::string name;
-    std::string claim;        // one line: what the case shows
-    std::string full_cost;    // what --scale full costs, said before it runs
+    std::string claim;     // one line: what the case shows
+    std::string full_cost; // what --scale full costs, said before it runs
     std::function<CaseResult(const CaseOptions&)> run;
 };
 

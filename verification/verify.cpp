@@ -54,8 +54,8 @@ std::string table_text(const Table& table) {
 }
 
 void print_table(const CaseResult& result) {
-    std::printf("%-62s %24s %12s %9s %7s  %s\n", "quantity", "measured +- error", "expected",
-                "z", "|z|max", "result");
+    std::printf("%-62s %24s %12s %9s %7s  %s\n", "quantity", "measured +- error", "expected", "z",
+                "|z|max", "result");
     for (const Check& c : result.checks) {
         const std::string measured = number(c.measured) + " +- " + number(c.error);
         const char* verdict = c.power ? (c.passed() ? "PASS (fails as it must)" : "FAIL (no power)")
@@ -75,12 +75,15 @@ int main(int argc, char** argv) {
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     app.add_flag("--list", list, "list the cases");
     app.add_option("--case", name, "case to run");
-    app.add_option("--scale", scale, "quick (default) or full")->check(CLI::IsMember({"quick", "full"}));
+    app.add_option("--scale", scale, "quick (default) or full")
+        ->check(CLI::IsMember({"quick", "full"}));
     app.add_option("--seed", seed, "base seed (fixed by default, so results are deterministic)");
-    app.add_option("--threads", threads, "threads (results do not depend on it)")->check(CLI::Range(1, 1024));
+    app.add_option("--threads", threads, "threads (results do not depend on it)")
+        ->check(CLI::Range(1, 1024));
     app.add_option("--out", out_dir, "output folder (default verify_output/CASE)");
     app.add_flag("--quiet", quiet, "no progress on stderr");
-    app.add_flag("--update", update, "write the outputs to golden_data/CASE (quick scale, default seed)");
+    app.add_flag("--update", update,
+                 "write the outputs to golden_data/CASE (quick scale, default seed)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& help) {
@@ -90,7 +93,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     if (list) {
-        for (const CaseInfo& c : all_cases()) std::printf("%-22s %s\n", c.name.c_str(), c.claim.c_str());
+        for (const CaseInfo& c : all_cases())
+            std::printf("%-22s %s\n", c.name.c_str(), c.claim.c_str());
         return 0;
     }
     const CaseInfo* chosen = nullptr;
@@ -108,11 +112,13 @@ int main(int argc, char** argv) {
     }
     CaseOptions options{scale == "full" ? Scale::full : Scale::quick, seed, threads, quiet};
     if (options.scale == Scale::full)
-        std::fprintf(stderr, "[verify] %s at full scale: %s\n", chosen->name.c_str(), chosen->full_cost.c_str());
+        std::fprintf(stderr, "[verify] %s at full scale: %s\n", chosen->name.c_str(),
+                     chosen->full_cost.c_str());
     fs::path dir = out_dir.empty() ? fs::path("verify_output") / chosen->name : fs::path(out_dir);
     if (update) {
         if (options.scale != Scale::quick || seed != 1) {
-            std::fprintf(stderr, "verify: --update: golden data are quick scale with the default seed 1\n");
+            std::fprintf(stderr,
+                         "verify: --update: golden data are quick scale with the default seed 1\n");
             return 2;
         }
         dir = fs::path(GFDR_SOURCE_DIR) / "golden_data" / chosen->name;
@@ -120,14 +126,15 @@ int main(int argc, char** argv) {
     try {
         const auto start = std::chrono::steady_clock::now();
         const CaseResult result = chosen->run(options);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const bool passed = all_passed(result);
-        std::printf("verify --case %s --scale %s --seed %llu\n", chosen->name.c_str(), scale.c_str(),
-                    static_cast<unsigned long long>(seed));
+        std::printf("verify --case %s --scale %s --seed %llu\n", chosen->name.c_str(),
+                    scale.c_str(), static_cast<unsigned long long>(seed));
         print_table(result);
         for (const auto& note : result.notes) std::printf("note: %s\n", note.c_str());
-        std::printf("%s: %s (%.1f s, %.3g events)\n", chosen->name.c_str(), passed ? "PASSED" : "FAILED",
-                    wall, result.events);
+        std::printf("%s: %s (%.1f s, %.3g events)\n", chosen->name.c_str(),
+                    passed ? "PASSED" : "FAILED", wall, result.events);
 
         fs::create_directories(dir);
         nlohmann::json summary;
@@ -139,26 +146,37 @@ int main(int argc, char** argv) {
         summary["version"] = gfdr::version_string();
         summary["compiler"] = gfdr::compiler_string();
         summary["flags"] = gfdr::compile_flags();
-        summary["command"] = "verify --case " + chosen->name + " --scale " + scale + " --seed " + std::to_string(seed);
+        summary["command"] = "verify --case " + chosen->name + " --scale " + scale + " --seed " +
+                             std::to_string(seed);
         summary["wall_time_s"] = wall;
         summary["events"] = result.events;
         summary["passed"] = passed;
         summary["notes"] = result.notes;
-        Table checks{"checks", {"measured", "error", "expected", "systematic", "z", "threshold", "power", "passed"}, {},
-                     "one row per check, in the order of the checks array of summary.json"};
+        Table checks{
+            "checks",
+            {"measured", "error", "expected", "systematic", "z", "threshold", "power", "passed"},
+            {},
+            "one row per check, in the order of the checks array of summary.json"};
         for (const Check& c : result.checks) {
-            summary["checks"].push_back({{"quantity", c.quantity}, {"measured", c.measured}, {"error", c.error},
-                                         {"expected", c.expected}, {"systematic", c.systematic}, {"z", c.z()},
-                                         {"threshold", c.threshold}, {"power", c.power}, {"passed", c.passed()},
+            summary["checks"].push_back({{"quantity", c.quantity},
+                                         {"measured", c.measured},
+                                         {"error", c.error},
+                                         {"expected", c.expected},
+                                         {"systematic", c.systematic},
+                                         {"z", c.z()},
+                                         {"threshold", c.threshold},
+                                         {"power", c.power},
+                                         {"passed", c.passed()},
                                          {"note", c.note}});
-            checks.rows.push_back({c.measured, c.error, c.expected, c.systematic, c.z(), c.threshold,
-                                   c.power ? 1.0 : 0.0, c.passed() ? 1.0 : 0.0});
+            checks.rows.push_back({c.measured, c.error, c.expected, c.systematic, c.z(),
+                                   c.threshold, c.power ? 1.0 : 0.0, c.passed() ? 1.0 : 0.0});
         }
         write_text(dir / "checks.tsv", table_text(checks));
         for (const Table& t : result.tables) write_text(dir / (t.name + ".tsv"), table_text(t));
         write_text(dir / "summary.json", summary.dump(2) + "\n");
         const std::string plot = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
-                                 "/verification/plot_case.py '" + dir.string() + "' >/dev/null 2>&1";
+                                 "/verification/plot_case.py '" + dir.string() +
+                                 "' >/dev/null 2>&1";
         if (!update && std::system(plot.c_str()) != 0 && !quiet)
             std::fprintf(stderr, "[verify] plot not written (matplotlib missing?)\n");
         return passed ? 0 : 1;

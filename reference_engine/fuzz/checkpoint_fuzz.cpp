@@ -28,7 +28,9 @@ constexpr char magic[8] = {'G', 'F', 'D', 'R', 'C', 'K', 'P', 'T'};
 constexpr std::size_t header_size = sizeof(magic) + sizeof(std::uint32_t);
 
 // The checksum over everything before the trailing one (checkpoint.cpp's own function).
-std::uint64_t fnv1a(const char* data, std::size_t size) { return gfdr::checkpoint_checksum(data, size); }
+std::uint64_t fnv1a(const char* data, std::size_t size) {
+    return gfdr::checkpoint_checksum(data, size);
+}
 
 [[noreturn]] void fail(const char* what) {
     std::fprintf(stderr, "checkpoint_fuzz: round trip broken: %s\n", what);

@@ -22,14 +22,15 @@ TEST(PairContact, HeadOn) {
 TEST(PairContact, OffsetImpactParameter) {
     // dr = (d, b), dv = (-v, 0): contact when (d - v t)^2 + b^2 = 1, t = (d - sqrt(1 - b^2))/v.
     const double d = 4.0, b = 0.6, v = 0.5;
-    EXPECT_NEAR(pair_contact_time(d, b, -v, 0.0, 1.0), (d - std::sqrt(1 - b * b)) / v, 8 * eps * d / v);
+    EXPECT_NEAR(pair_contact_time(d, b, -v, 0.0, 1.0), (d - std::sqrt(1 - b * b)) / v,
+                8 * eps * d / v);
 }
 
 TEST(PairContact, MissAndGrazing) {
-    EXPECT_EQ(pair_contact_time(4.0, 1.5, -1.0, 0.0, 1.0), never);       // impact parameter > sigma
-    EXPECT_EQ(pair_contact_time(4.0, 1.0, -1.0, 0.0, 1.0), never);       // exactly tangent: no impact
-    EXPECT_EQ(pair_contact_time(4.0, 0.0, 1.0, 0.0, 1.0), never);        // receding
-    EXPECT_EQ(pair_contact_time(4.0, 0.0, 0.0, 1.0, 1.0), never);        // sliding sideways
+    EXPECT_EQ(pair_contact_time(4.0, 1.5, -1.0, 0.0, 1.0), never); // impact parameter > sigma
+    EXPECT_EQ(pair_contact_time(4.0, 1.0, -1.0, 0.0, 1.0), never); // exactly tangent: no impact
+    EXPECT_EQ(pair_contact_time(4.0, 0.0, 1.0, 0.0, 1.0), never);  // receding
+    EXPECT_EQ(pair_contact_time(4.0, 0.0, 0.0, 1.0, 1.0), never);  // sliding sideways
 }
 
 TEST(PairContact, NearTangentIsBackwardStable) {
@@ -39,7 +40,8 @@ TEST(PairContact, NearTangentIsBackwardStable) {
     const double d = 2.0, b = 1.0 - 1e-12;
     const long double bl = b;
     const long double exact = d - std::sqrt((1.0L - bl) * (1.0L + bl));
-    const double kappa = static_cast<double>(bl * bl / (exact * std::sqrt((1.0L - bl) * (1.0L + bl))));
+    const double kappa =
+        static_cast<double>(bl * bl / (exact * std::sqrt((1.0L - bl) * (1.0L + bl))));
     const double t = pair_contact_time(d, b, -1.0, 0.0, 1.0);
     EXPECT_NEAR(t, static_cast<double>(exact), 4 * kappa * eps * static_cast<double>(exact));
     // Just outside tangency it misses.
@@ -64,7 +66,8 @@ TEST(PairContact, OverlappedRecedingHasNoEvent) {
 
 TEST(PairContact, NeverNegative) {
     for (double dx : {1.0 + 1e-15, 1.0, 1.0 - 1e-15, 1.5})
-        for (double dvx : {-1.0, -1e-8, -1e8}) EXPECT_GE(pair_contact_time(dx, 0.0, dvx, 0.0, 1.0), 0.0);
+        for (double dvx : {-1.0, -1e-8, -1e8})
+            EXPECT_GE(pair_contact_time(dx, 0.0, dvx, 0.0, 1.0), 0.0);
 }
 
 TEST(FallTime, ParabolaClosedForm) {
@@ -74,11 +77,15 @@ TEST(FallTime, ParabolaClosedForm) {
         for (double h : {0.0, 1.0, 300.0}) {
             // Reference in long double (the naive formula cancels for vz < 0 in double).
             const long double vl = vz, hl = h, gl = g;
-            const double expected = static_cast<double>((vl + std::sqrt(vl * vl + 2 * gl * hl)) / gl);
+            const double expected =
+                static_cast<double>((vl + std::sqrt(vl * vl + 2 * gl * hl)) / gl);
             const double t = fall_time(h, vz, g);
-            if (expected == 0.0) EXPECT_EQ(t, 0.0);
-            else EXPECT_NEAR(t, expected, 64 * eps * expected);
-            EXPECT_NEAR(h + vz * t - 0.5 * g * t * t, 0.0, 64 * eps * std::max(1.0, h + vz * vz / g));
+            if (expected == 0.0)
+                EXPECT_EQ(t, 0.0);
+            else
+                EXPECT_NEAR(t, expected, 64 * eps * expected);
+            EXPECT_NEAR(h + vz * t - 0.5 * g * t * t, 0.0,
+                        64 * eps * std::max(1.0, h + vz * vz / g));
         }
     }
 }
@@ -118,10 +125,10 @@ TEST(RiseTime, WithoutGravitySameBitsAsTheGeneralRoot) {
     const RandomStream random(11, 0);
     for (std::uint64_t k = 0; k < 100000; ++k) {
         const RandomBits bits = random.bits(Stream::initial_velocities, k, 0);
-        const double rise = std::ldexp(1.0 + double(bits.word[0] >> 11) * 0x1p-53,
-                                       int(bits.word[1] % 60) - 30);
-        const double vz = std::ldexp(1.0 + double(bits.word[2] >> 11) * 0x1p-53,
-                                     int(bits.word[3] % 60) - 30);
+        const double rise =
+            std::ldexp(1.0 + double(bits.word[0] >> 11) * 0x1p-53, int(bits.word[1] % 60) - 30);
+        const double vz =
+            std::ldexp(1.0 + double(bits.word[2] >> 11) * 0x1p-53, int(bits.word[3] % 60) - 30);
         const double general = 2.0 * rise / (vz + std::sqrt(vz * vz));
         ASSERT_EQ(rise_time(rise, vz, 0.0), general) << "rise " << rise << " vz " << vz;
     }
@@ -156,12 +163,14 @@ TEST(CollisionRule, RestitutionMomentumEnergy) {
         const double vj_x = vj[0] - result.dvx_i, vj_z = vj[1] - result.dvz_i;
         const double vn_before = dvx * dx + dvz * dz;
         const double vn_after = (vj_x - vi_x) * dx + (vj_z - vi_z) * dz;
-        const double vt_before = -dvx * dz + dvz * dx, vt_after = -(vj_x - vi_x) * dz + (vj_z - vi_z) * dx;
+        const double vt_before = -dvx * dz + dvz * dx,
+                     vt_after = -(vj_x - vi_x) * dz + (vj_z - vi_z) * dx;
         EXPECT_NEAR(vn_after, -r * vn_before, 8 * eps);
         EXPECT_NEAR(vt_after, vt_before, 8 * eps);
         EXPECT_NEAR(vi_x + vj_x, vi[0] + vj[0], 4 * eps);
         EXPECT_NEAR(vi_z + vj_z, vi[1] + vj[1], 4 * eps);
-        const double e_before = 0.5 * (vi[0] * vi[0] + vi[1] * vi[1] + vj[0] * vj[0] + vj[1] * vj[1]);
+        const double e_before =
+            0.5 * (vi[0] * vi[0] + vi[1] * vi[1] + vj[0] * vj[0] + vj[1] * vj[1]);
         const double e_after = 0.5 * (vi_x * vi_x + vi_z * vi_z + vj_x * vj_x + vj_z * vj_z);
         EXPECT_NEAR(e_before - e_after, 0.25 * (1 - r * r) * vn_before * vn_before, 16 * eps);
         EXPECT_DOUBLE_EQ(result.normal_speed, vn_before);
@@ -186,13 +195,16 @@ double ks_statistic(std::vector<double> samples, Cdf cdf) {
 }
 
 // KS critical value at false-failure rate 1e-4: sqrt(-ln(alpha/2)/2) / sqrt(n) = 2.23 / sqrt(n).
-double ks_critical(std::size_t n) { return std::sqrt(-std::log(0.5e-4) / 2.0) / std::sqrt(double(n)); }
+double ks_critical(std::size_t n) {
+    return std::sqrt(-std::log(0.5e-4) / 2.0) / std::sqrt(double(n));
+}
 
 std::vector<double> thermal_wall_sample(double temperature, std::size_t n) {
     const RandomStream random(7, 0);
     std::vector<double> speeds;
     for (std::size_t k = 0; k < n; ++k)
-        speeds.push_back(thermal_wall_speed(random.bits(Stream::thermal_wall, k % 97, k / 97).word[0], temperature));
+        speeds.push_back(thermal_wall_speed(
+            random.bits(Stream::thermal_wall, k % 97, k / 97).word[0], temperature));
     return speeds;
 }
 
@@ -200,10 +212,12 @@ TEST(ThermalWall, SamplerFitsItsDistribution) {
     // p(v) = (m v / kT) exp(-m v^2 / 2kT): CDF 1 - exp(-v^2 / 2T) (m = 1).
     const double temperature = 1.7;
     const auto speeds = thermal_wall_sample(temperature, 200000);
-    const double d = ks_statistic(speeds, [&](double v) { return 1 - std::exp(-v * v / (2 * temperature)); });
+    const double d =
+        ks_statistic(speeds, [&](double v) { return 1 - std::exp(-v * v / (2 * temperature)); });
     EXPECT_LT(d, ks_critical(speeds.size()));
     // Power: the same samples against the law at a 2% wrong temperature fail.
-    const double wrong = ks_statistic(speeds, [&](double v) { return 1 - std::exp(-v * v / (2 * 1.02 * temperature)); });
+    const double wrong = ks_statistic(
+        speeds, [&](double v) { return 1 - std::exp(-v * v / (2 * 1.02 * temperature)); });
     EXPECT_GT(wrong, ks_critical(speeds.size()));
 }
 
@@ -222,9 +236,12 @@ TEST(Random, NormalSamplerFitsGaussian) {
 
 TEST(Random, DrawsDependOnlyOnTheirKey) {
     const RandomStream a(1, 2), b(1, 2), c(1, 3);
-    EXPECT_EQ(a.bits(Stream::thermal_wall, 4, 9).word[0], b.bits(Stream::thermal_wall, 4, 9).word[0]);
-    EXPECT_NE(a.bits(Stream::thermal_wall, 4, 9).word[0], c.bits(Stream::thermal_wall, 4, 9).word[0]);
-    EXPECT_NE(a.bits(Stream::thermal_wall, 4, 9).word[0], a.bits(Stream::thermal_wall, 4, 10).word[0]);
+    EXPECT_EQ(a.bits(Stream::thermal_wall, 4, 9).word[0],
+              b.bits(Stream::thermal_wall, 4, 9).word[0]);
+    EXPECT_NE(a.bits(Stream::thermal_wall, 4, 9).word[0],
+              c.bits(Stream::thermal_wall, 4, 9).word[0]);
+    EXPECT_NE(a.bits(Stream::thermal_wall, 4, 9).word[0],
+              a.bits(Stream::thermal_wall, 4, 10).word[0]);
     EXPECT_GT(uniform_open_closed(0), 0.0);
     EXPECT_EQ(uniform_open_closed(~0ull), 1.0);
     EXPECT_LT(uniform_closed_open(~0ull), 1.0);

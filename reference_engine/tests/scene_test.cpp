@@ -32,7 +32,8 @@ void expect_error(const std::string& text, const std::vector<std::string>& fragm
     EXPECT_EQ(message.find('\n'), std::string::npos) << "more than one line: " << message;
     EXPECT_EQ(message.rfind("bad.toml", 0), 0u) << message;
     for (const auto& fragment : fragments)
-        EXPECT_NE(message.find(fragment), std::string::npos) << "'" << fragment << "' not in: " << message;
+        EXPECT_NE(message.find(fragment), std::string::npos)
+            << "'" << fragment << "' not in: " << message;
 }
 
 TEST(Scene, GoodSceneParses) {
@@ -42,11 +43,18 @@ TEST(Scene, GoodSceneParses) {
     EXPECT_EQ(scene.tc_model_time, 1e-5);
 }
 
-TEST(Scene, MalformedToml) { expect_error("[system\nparticles = 1", {"malformed TOML", ":1:"}); }
-TEST(Scene, UnknownKey) { expect_error(good + "sede = 3\n", {"run.sede", "unknown key"}); }
-TEST(Scene, UnknownTable) { expect_error(good + "[sytem]\nx = 1\n", {"sytem", "unknown table"}); }
+TEST(Scene, MalformedToml) {
+    expect_error("[system\nparticles = 1", {"malformed TOML", ":1:"});
+}
+TEST(Scene, UnknownKey) {
+    expect_error(good + "sede = 3\n", {"run.sede", "unknown key"});
+}
+TEST(Scene, UnknownTable) {
+    expect_error(good + "[sytem]\nx = 1\n", {"sytem", "unknown table"});
+}
 TEST(Scene, WrongType) {
-    expect_error(good, {"system.particles", "\"many\"", "integer"}, {{"system.particles", "\"many\""}});
+    expect_error(good, {"system.particles", "\"many\"", "integer"},
+                 {{"system.particles", "\"many\""}});
 }
 TEST(Scene, RestitutionOutOfRange) {
     expect_error(good, {"system.restitution", "1.5", "(0, 1]"}, {{"system.restitution", "1.5"}});
@@ -59,7 +67,8 @@ TEST(Scene, NanInfNegative) {
 }
 TEST(Scene, TooNarrowForCellList) {
     expect_error(good, {"system.width", "3", "[4, 10000000]"}, {{"system.width", "3.0"}});
-    expect_error(good, {"system.width", "8", "4 cells"}, {{"system.width", "8.0"}, {"numerics.cell_size", "2.5"}});
+    expect_error(good, {"system.width", "8", "4 cells"},
+                 {{"system.width", "8.0"}, {"numerics.cell_size", "2.5"}});
 }
 TEST(Scene, CellSizeZeroOrAtLeastOneDisk) {
     for (const char* bad : {"0.5", "-1.5"})
@@ -114,11 +123,13 @@ TEST(Scene, TooManyDisksForBox) {
                  {{"system.top_wall_height", "5.0"}, {"system.particles", "1000"}});
 }
 TEST(Scene, MissingRequiredField) {
-    expect_error("[system]\nparticles = 3\nwidth = 10.0\ngravity = 1.0\n", {"run.duration", "required"});
+    expect_error("[system]\nparticles = 3\nwidth = 10.0\ngravity = 1.0\n",
+                 {"run.duration", "required"});
 }
 TEST(Scene, GravityStepBeyondRun) {
     expect_error(good + "[gravity_step]\ntime = 20.0\ndelta = 0.01\n", {"gravity_step.time", "20"});
-    expect_error(good + "[gravity_step]\ntime = 2.0\ndelta = -0.5\n", {"gravity_step.delta", "-0.5"});
+    expect_error(good + "[gravity_step]\ntime = 2.0\ndelta = -0.5\n",
+                 {"gravity_step.delta", "-0.5"});
 }
 TEST(Scene, BadOverrideSyntax) {
     EXPECT_THROW(parse_override("no_equals_sign"), ConfigError);
@@ -126,7 +137,8 @@ TEST(Scene, BadOverrideSyntax) {
 }
 TEST(Scene, BottomWallKind) {
     expect_error(good, {"system.bottom_wall", "\"sticky\""}, {{"system.bottom_wall", "sticky"}});
-    EXPECT_EQ(parse_scene(good, "ok", {{"system.bottom_wall", "elastic"}}).bottom_wall, BottomWall::elastic);
+    EXPECT_EQ(parse_scene(good, "ok", {{"system.bottom_wall", "elastic"}}).bottom_wall,
+              BottomWall::elastic);
 }
 
 } // namespace

@@ -80,8 +80,8 @@ TEST(Reproducible, CheckpointRestartEqualsUninterruptedRun) {
     half.duration = 20.0;
     const fs::path first = run_to(half, "first_half");
     Checkpoint checkpoint = read_checkpoint((first / "checkpoint.bin").string());
-    const Scene resumed_scene = parse_scene(checkpoint.scene_toml, "<checkpoint>",
-                                            {{"run.duration", "20.0"}});
+    const Scene resumed_scene =
+        parse_scene(checkpoint.scene_toml, "<checkpoint>", {{"run.duration", "20.0"}});
     Engine resumed(resumed_scene, std::move(checkpoint.state));
     const RunResult second = run_simulation(resumed, checkpoint.next_sample, true);
     const fs::path second_dir = fs::temp_directory_path() / "gfdr_sim_test_second_half";
@@ -95,7 +95,8 @@ TEST(Reproducible, CheckpointRestartEqualsUninterruptedRun) {
     std::vector<std::string> joined(rows_first);
     joined.insert(joined.end(), rows_second.begin() + 1, rows_second.end());
     ASSERT_EQ(joined.size(), rows_full.size());
-    for (std::size_t k = 0; k < joined.size(); ++k) ASSERT_EQ(joined[k], rows_full[k]) << "row " << k;
+    for (std::size_t k = 0; k < joined.size(); ++k)
+        ASSERT_EQ(joined[k], rows_full[k]) << "row " << k;
     // The final raw states agree bit for bit.
     const Checkpoint a = read_checkpoint((full / "checkpoint.bin").string());
     const Checkpoint b = read_checkpoint((second_dir / "checkpoint.bin").string());
@@ -119,8 +120,11 @@ TEST(Branching, RealizationsFromACheckpointStartThereAndDiverge) {
     const double dt = saved.state.now - saved.state.local_time[7];
     double z7 = 0.0;
     std::uint32_t k = 0;
-    one.for_each_disk([&](double, double z, double, double) { if (k++ == 7) z7 = z; });
-    EXPECT_DOUBLE_EQ(z7, saved.state.z[7] + dt * (saved.state.vz[7] - 0.5 * saved.state.gravity * dt));
+    one.for_each_disk([&](double, double z, double, double) {
+        if (k++ == 7) z7 = z;
+    });
+    EXPECT_DOUBLE_EQ(z7,
+                     saved.state.z[7] + dt * (saved.state.vz[7] - 0.5 * saved.state.gravity * dt));
     branch.realization = 2;
     Engine two = make_engine(branch);
     one.advance_to(10.0);
@@ -137,7 +141,8 @@ TEST(Checkpoint, CorruptTruncatedAndForeignFilesAreRejected) {
     std::string flipped = bytes;
     flipped[bytes.size() / 2] ^= 0x10;
     EXPECT_THROW(deserialize_checkpoint(flipped, "flipped"), ConfigError);
-    EXPECT_THROW(deserialize_checkpoint(bytes.substr(0, bytes.size() - 9), "truncated"), ConfigError);
+    EXPECT_THROW(deserialize_checkpoint(bytes.substr(0, bytes.size() - 9), "truncated"),
+                 ConfigError);
     EXPECT_THROW(deserialize_checkpoint("not a checkpoint at all", "foreign"), ConfigError);
     std::string other_version = bytes;
     other_version[8] = 7;

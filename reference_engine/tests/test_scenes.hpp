@@ -7,7 +7,9 @@
 
 namespace gfdr::test {
 
-inline Scene scene_from(const std::string& toml) { return parse_scene(toml, "<test scene>"); }
+inline Scene scene_from(const std::string& toml) {
+    return parse_scene(toml, "<test scene>");
+}
 
 // A dense column: N_z = 15 monolayers on a narrow strip, strong gravity.
 inline const char* dense_column = R"(

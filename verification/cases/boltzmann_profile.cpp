@@ -19,11 +19,13 @@ Scene profile_scene(int particles, double width, double gravity, std::uint64_t s
 }
 
 // Per-realization bin densities (rows: realizations) for bins [0, bins * width).
-std::vector<std::vector<double>> bin_densities(const std::vector<Realization>& ensemble, std::size_t bins) {
+std::vector<std::vector<double>> bin_densities(const std::vector<Realization>& ensemble,
+                                               std::size_t bins) {
     std::vector<std::vector<double>> out;
     for (const Realization& r : ensemble) {
         std::vector<double> row(bins, 0.0);
-        for (std::size_t b = 0; b < bins && b < r.profile.size(); ++b) row[b] = r.profile[b].number_density;
+        for (std::size_t b = 0; b < bins && b < r.profile.size(); ++b)
+            row[b] = r.profile[b].number_density;
         out.push_back(row);
     }
     return out;
@@ -42,12 +44,13 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
     const double g_dilute = 0.05, scale_height = 1.0 / g_dilute;
     Scene dilute = profile_scene(25, 100.0, g_dilute, options.seed);
     const int dilute_realizations = full ? 128 : 32;
-    EnsemblePlan plan{dilute, dilute_realizations, 400.0, full ? 20000.0 : 5000.0, true, 0, 0.25, options.threads};
+    EnsemblePlan plan{dilute, dilute_realizations, 400.0, full ? 20000.0 : 5000.0, true, 0,
+                      0.25,   options.threads};
     const EngineState dilute_start = equilibrate(dilute, 2000.0);
-    const auto dilute_runs = run_ensemble(plan, dilute_start, [&](int d, int t) {
-        report_progress(options, "dilute column", d, t);
-    });
-    // Slope of ln n(z) by weighted least squares per realization, over bins in [1, 5] scale heights.
+    const auto dilute_runs = run_ensemble(
+        plan, dilute_start, [&](int d, int t) { report_progress(options, "dilute column", d, t); });
+    // Slope of ln n(z) by weighted least squares per realization, over bins in [1, 5] scale
+    // heights.
     auto slope_of = [&](const std::vector<double>& density) {
         double sw = 0, sz = 0, sy = 0, szz = 0, szy = 0;
         for (std::size_t b = 0; b < density.size(); ++b) {
@@ -55,24 +58,32 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
             if (z < 0.5 + scale_height || z > 0.5 + 5 * scale_height || density[b] <= 0) continue;
             const double w = density[b]; // Poisson weights: var(ln n) ~ 1/n
             const double y = std::log(density[b]);
-            sw += w; sz += w * z; sy += w * y; szz += w * z * z; szy += w * z * y;
+            sw += w;
+            sz += w * z;
+            sy += w * y;
+            szz += w * z * z;
+            szy += w * z * y;
         }
         return (sw * szy - sz * sy) / (sw * szz - sz * sz);
     };
-    const std::size_t dilute_bins = static_cast<std::size_t>(6 * scale_height / dilute.profile_bin_width);
+    const std::size_t dilute_bins =
+        static_cast<std::size_t>(6 * scale_height / dilute.profile_bin_width);
     std::vector<double> slopes;
-    for (const auto& row : bin_densities(dilute_runs, dilute_bins)) slopes.push_back(-slope_of(row));
+    for (const auto& row : bin_densities(dilute_runs, dilute_bins))
+        slopes.push_back(-slope_of(row));
     const MeanError inverse_length = mean_error(slopes);
     // Systematic: the same fit applied to the hydrostatic (hard-disk) profile vs the ideal one.
     std::vector<double> edges;
     for (std::size_t b = 0; b <= dilute_bins; ++b) edges.push_back(b * dilute.profile_bin_width);
-    const double hydro_slope = -slope_of(hydrostatic_bin_density(dilute.particles / dilute.width, 1.0, g_dilute, edges));
+    const double hydro_slope =
+        -slope_of(hydrostatic_bin_density(dilute.particles / dilute.width, 1.0, g_dilute, edges));
     const double systematic = std::fabs(hydro_slope - g_dilute);
 
     const int dof = dilute_realizations - 1;
     const double threshold = z_threshold(case_false_failure_rate / 2, 1, dof);
-    result.checks.push_back({"dilute: barometric m g / k_B T0 from ln n(z) [1/sigma]", inverse_length.mean,
-                             inverse_length.error, g_dilute, systematic, threshold, false,
+    result.checks.push_back({"dilute: barometric m g / k_B T0 from ln n(z) [1/sigma]",
+                             inverse_length.mean, inverse_length.error, g_dilute, systematic,
+                             threshold, false,
                              "slope between 1 and 5 scale heights; error from " +
                                  std::to_string(dilute_realizations) + " realizations"});
     result.checks.push_back({"POWER dilute: same slope against T = 0.95 T0", inverse_length.mean,
@@ -83,7 +94,8 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
     const double g_dense = 0.02;
     Scene dense = profile_scene(400, 20.0, g_dense, options.seed + 1);
     const int dense_realizations = full ? 96 : 24;
-    EnsemblePlan dense_plan{dense, dense_realizations, 1500.0, full ? 8000.0 : 2000.0, true, 0, 0.25, options.threads};
+    EnsemblePlan dense_plan{dense, dense_realizations, 1500.0, full ? 8000.0 : 2000.0, true, 0,
+                            0.25,  options.threads};
     const EngineState dense_start = equilibrate(dense, 4000.0);
     const auto dense_runs = run_ensemble(dense_plan, dense_start, [&](int d, int t) {
         report_progress(options, "dense column", d, t);
@@ -91,13 +103,18 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
     // Bins from 4 sigma up to where the density has fallen to 2% of its wall value: near the
     // wall the fluid is layered (the contact theorem makes the contact density p/k_B T, not the
     // bulk one) and the local-density approximation does not apply.
-    const std::size_t dense_bins = static_cast<std::size_t>(5.0 / g_dense / dense.profile_bin_width);
+    const std::size_t dense_bins =
+        static_cast<std::size_t>(5.0 / g_dense / dense.profile_bin_width);
     const auto densities = bin_densities(dense_runs, dense_bins);
     std::vector<double> dense_edges;
-    for (std::size_t b = 0; b <= dense_bins; ++b) dense_edges.push_back(b * dense.profile_bin_width);
-    const auto predicted = hydrostatic_bin_density(dense.particles / dense.width, 1.0, g_dense, dense_edges);
-    const auto predicted_cold = hydrostatic_bin_density(dense.particles / dense.width, 0.95, g_dense, dense_edges);
-    const auto predicted_ideal = hydrostatic_bin_density(dense.particles / dense.width, 1.0, g_dense, dense_edges, true);
+    for (std::size_t b = 0; b <= dense_bins; ++b)
+        dense_edges.push_back(b * dense.profile_bin_width);
+    const auto predicted =
+        hydrostatic_bin_density(dense.particles / dense.width, 1.0, g_dense, dense_edges);
+    const auto predicted_cold =
+        hydrostatic_bin_density(dense.particles / dense.width, 0.95, g_dense, dense_edges);
+    const auto predicted_ideal =
+        hydrostatic_bin_density(dense.particles / dense.width, 1.0, g_dense, dense_edges, true);
     Table table{"dense_profile",
                 {"z_sigma", "density_measured", "density_error", "density_hydrostatic_henderson",
                  "density_ideal_barometric", "z_score"},
@@ -121,28 +138,36 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
     // The case's false-failure budget is split between the dilute and the dense comparison.
     const double rate = case_false_failure_rate / 2;
     const int dense_dof = dense_realizations - 1;
-    result.checks.push_back(worst_z_check("dense: n(z) vs hydrostatic (Henderson EOS), z >= 4 sigma",
-                                          z_scores, dense_dof, rate, false));
-    result.checks.push_back(worst_z_check("POWER dense: n(z) vs ideal-gas barometric", z_ideal,
-                                          dense_dof, rate, true));
+    result.checks.push_back(
+        worst_z_check("dense: n(z) vs hydrostatic (Henderson EOS), z >= 4 sigma", z_scores,
+                      dense_dof, rate, false));
+    result.checks.push_back(
+        worst_z_check("POWER dense: n(z) vs ideal-gas barometric", z_ideal, dense_dof, rate, true));
     result.checks.push_back(worst_z_check("POWER dense: n(z) vs hydrostatic at T = 0.95 T0", z_cold,
                                           dense_dof, rate, true));
 
-    Table dilute_table{"dilute_profile", {"z_sigma", "density_measured", "density_error", "density_barometric"}, {},
+    Table dilute_table{"dilute_profile",
+                       {"z_sigma", "density_measured", "density_error", "density_barometric"},
+                       {},
                        "number density [1/sigma^2] of the N_z = 0.25 column at g = 0.05, r = 1"};
     const auto dilute_rows = bin_densities(dilute_runs, dilute_bins);
-    const auto ideal = hydrostatic_bin_density(dilute.particles / dilute.width, 1.0, g_dilute, edges, true);
+    const auto ideal =
+        hydrostatic_bin_density(dilute.particles / dilute.width, 1.0, g_dilute, edges, true);
     for (std::size_t b = 0; b < dilute_bins; ++b) {
         std::vector<double> column;
         for (const auto& row : dilute_rows) column.push_back(row[b]);
         const MeanError m = mean_error(column);
-        dilute_table.rows.push_back({(b + 0.5) * dilute.profile_bin_width, m.mean, m.error, ideal[b]});
+        dilute_table.rows.push_back(
+            {(b + 0.5) * dilute.profile_bin_width, m.mean, m.error, ideal[b]});
     }
     result.tables.push_back(dilute_table);
-    result.notes.push_back("systematic of the dilute slope (hard-disk vs ideal profile, same fit): " +
-                           std::to_string(systematic) + " / sigma");
-    result.notes.push_back("dense column: bins below 4 sigma (wall layering) and above the 2% density level excluded; "
-                           "Henderson EOS accurate to a few 0.1% at phi < 0.35 (its effect on the profile is below the statistical error)");
+    result.notes.push_back(
+        "systematic of the dilute slope (hard-disk vs ideal profile, same fit): " +
+        std::to_string(systematic) + " / sigma");
+    result.notes.push_back(
+        "dense column: bins below 4 sigma (wall layering) and above the 2% density level excluded; "
+        "Henderson EOS accurate to a few 0.1% at phi < 0.35 (its effect on the profile is below "
+        "the statistical error)");
     for (const auto* ensemble : {&dilute_runs, &dense_runs})
         for (const Realization& r : *ensemble)
             result.events += static_cast<double>(r.counts_end.events);

@@ -15,17 +15,18 @@ namespace {
 
 struct Measured {
     MeanError kinetic, com;
-    std::vector<double> vx2_z, vz2_z;        // worst-case inputs: z-scores per height bin
+    std::vector<double> vx2_z, vz2_z;         // worst-case inputs: z-scores per height bin
     std::vector<double> vx_hist_z, vz_hist_z; // z-scores per velocity bin
     Table heights{"equipartition_by_height",
-                  {"z_sigma", "m_vx2_measured", "m_vx2_error", "m_vz2_measured", "m_vz2_error", "m_vx2_expected",
-                   "m_vz2_expected"},
+                  {"z_sigma", "m_vx2_measured", "m_vx2_error", "m_vz2_measured", "m_vz2_error",
+                   "m_vx2_expected", "m_vz2_expected"},
                   {},
                   "<m v^2> per component in height bins [k_B T0]"};
-    Table velocities{"velocity_distribution",
-                     {"v", "p_vx_measured", "p_vx_error", "p_vz_measured", "p_vz_error", "p_maxwell"},
-                     {},
-                     "probability density of v_x, v_z [(k_B T0/m)^-1/2] vs the Maxwellian"};
+    Table velocities{
+        "velocity_distribution",
+        {"v", "p_vx_measured", "p_vx_error", "p_vz_measured", "p_vz_error", "p_maxwell"},
+        {},
+        "probability density of v_x, v_z [(k_B T0/m)^-1/2] vs the Maxwellian"};
 };
 
 double gaussian_bin_probability(double low, double high, double variance) {
@@ -33,8 +34,9 @@ double gaussian_bin_probability(double low, double high, double variance) {
     return 0.5 * (std::erf(high / s) - std::erf(low / s));
 }
 
-Measured measure(const std::vector<Realization>& runs, int particles, double expected_vx2, double expected_vz2,
-                 double bin_width, int velocity_bins, double velocity_bin_width) {
+Measured measure(const std::vector<Realization>& runs, int particles, double expected_vx2,
+                 double expected_vz2, double bin_width, int velocity_bins,
+                 double velocity_bin_width) {
     Measured m;
     std::vector<double> kinetic, com;
     for (const Realization& r : runs) {
@@ -64,10 +66,12 @@ Measured measure(const std::vector<Realization>& runs, int particles, double exp
         const MeanError x = mean_error(vx2), z = mean_error(vz2);
         m.vx2_z.push_back((x.mean - expected_vx2) / x.error);
         m.vz2_z.push_back((z.mean - expected_vz2) / z.error);
-        m.heights.rows.push_back({(b + 0.5) * bin_width, x.mean, x.error, z.mean, z.error, expected_vx2, expected_vz2});
+        m.heights.rows.push_back(
+            {(b + 0.5) * bin_width, x.mean, x.error, z.mean, z.error, expected_vx2, expected_vz2});
     }
     for (int b = 0; b < velocity_bins; ++b) {
-        const double low = (b - 0.5 * velocity_bins) * velocity_bin_width, high = low + velocity_bin_width;
+        const double low = (b - 0.5 * velocity_bins) * velocity_bin_width,
+                     high = low + velocity_bin_width;
         std::vector<double> px, pz;
         for (const Realization& r : runs) {
             double total_x = 0, total_z = 0;
@@ -79,11 +83,14 @@ Measured measure(const std::vector<Realization>& runs, int particles, double exp
         const MeanError x = mean_error(px), z = mean_error(pz);
         const double expected_x = gaussian_bin_probability(low, high, expected_vx2);
         const double expected_z = gaussian_bin_probability(low, high, expected_vz2);
-        if (x.error > 0 && expected_x > 1e-4) m.vx_hist_z.push_back((x.mean - expected_x) / x.error);
-        if (z.error > 0 && expected_z > 1e-4) m.vz_hist_z.push_back((z.mean - expected_z) / z.error);
-        m.velocities.rows.push_back({0.5 * (low + high), x.mean / velocity_bin_width, x.error / velocity_bin_width,
-                                     z.mean / velocity_bin_width, z.error / velocity_bin_width,
-                                     gaussian_bin_probability(low, high, 1.0) / velocity_bin_width});
+        if (x.error > 0 && expected_x > 1e-4)
+            m.vx_hist_z.push_back((x.mean - expected_x) / x.error);
+        if (z.error > 0 && expected_z > 1e-4)
+            m.vz_hist_z.push_back((z.mean - expected_z) / z.error);
+        m.velocities.rows.push_back(
+            {0.5 * (low + high), x.mean / velocity_bin_width, x.error / velocity_bin_width,
+             z.mean / velocity_bin_width, z.error / velocity_bin_width,
+             gaussian_bin_probability(low, high, 1.0) / velocity_bin_width});
     }
     return m;
 }
@@ -99,12 +106,15 @@ CaseResult equipartition_r1(const CaseOptions& options) {
     const int realizations = full ? 96 : 24;
     const int velocity_bins = 40;
     const double velocity_bin_width = 0.25;
-    EnsemblePlan plan{scene, realizations, 500.0, full ? 16000.0 : 4000.0, true, velocity_bins, velocity_bin_width,
-                      options.threads};
-    const auto runs = run_ensemble(plan, equilibrate(scene, 3000.0),
-                                   [&](int d, int t) { report_progress(options, "r = 1 column", d, t); });
+    EnsemblePlan plan{
+        scene,         realizations,       500.0,          full ? 16000.0 : 4000.0, true,
+        velocity_bins, velocity_bin_width, options.threads};
+    const auto runs = run_ensemble(plan, equilibrate(scene, 3000.0), [&](int d, int t) {
+        report_progress(options, "r = 1 column", d, t);
+    });
     const double vx2 = 1.0 - 1.0 / n, vz2 = 1.0;
-    const Measured m = measure(runs, n, vx2, vz2, scene.profile_bin_width, velocity_bins, velocity_bin_width);
+    const Measured m =
+        measure(runs, n, vx2, vz2, scene.profile_bin_width, velocity_bins, velocity_bin_width);
 
     // The power runs: the same column at r = 0.98, judged against the r = 1 expectations.
     Scene inelastic = scene;
@@ -113,37 +123,49 @@ CaseResult equipartition_r1(const CaseOptions& options) {
     EnsemblePlan power_plan = plan;
     power_plan.scene = inelastic;
     power_plan.realizations = full ? 32 : 12;
-    const auto power_runs = run_ensemble(power_plan, equilibrate(inelastic, 3000.0),
-                                         [&](int d, int t) { report_progress(options, "r = 0.98 column", d, t); });
-    const Measured p = measure(power_runs, n, vx2, vz2, scene.profile_bin_width, velocity_bins, velocity_bin_width);
+    const auto power_runs =
+        run_ensemble(power_plan, equilibrate(inelastic, 3000.0),
+                     [&](int d, int t) { report_progress(options, "r = 0.98 column", d, t); });
+    const Measured p = measure(power_runs, n, vx2, vz2, scene.profile_bin_width, velocity_bins,
+                               velocity_bin_width);
 
     // Budget: 5 comparisons share the case's false-failure rate.
     const double rate = case_false_failure_rate / 5;
     const int dof = realizations - 1, power_dof = power_plan.realizations - 1;
     const double t1 = z_threshold(rate, 1, dof), tp = z_threshold(rate, 1, power_dof);
-    result.checks.push_back({"K per disk [k_B T0] = 1 - 1/(2N)", m.kinetic.mean, m.kinetic.error, 1.0 - 0.5 / n, 0.0,
-                             t1, false, "time average per realization; error over realizations"});
-    result.checks.push_back({"2 K_COMz = M <Vz^2> [k_B T0]", m.com.mean, m.com.error, 1.0, 0.0, t1, false,
-                             "time average of N Vz^2 per realization"});
-    result.checks.push_back(worst_z_check("<m vx^2>(z) = (1 - 1/N) k_B T0, every height bin", m.vx2_z, dof, rate, false));
-    result.checks.push_back(worst_z_check("<m vz^2>(z) = k_B T0, every height bin", m.vz2_z, dof, rate, false));
+    result.checks.push_back({"K per disk [k_B T0] = 1 - 1/(2N)", m.kinetic.mean, m.kinetic.error,
+                             1.0 - 0.5 / n, 0.0, t1, false,
+                             "time average per realization; error over realizations"});
+    result.checks.push_back({"2 K_COMz = M <Vz^2> [k_B T0]", m.com.mean, m.com.error, 1.0, 0.0, t1,
+                             false, "time average of N Vz^2 per realization"});
+    result.checks.push_back(worst_z_check("<m vx^2>(z) = (1 - 1/N) k_B T0, every height bin",
+                                          m.vx2_z, dof, rate, false));
+    result.checks.push_back(
+        worst_z_check("<m vz^2>(z) = k_B T0, every height bin", m.vz2_z, dof, rate, false));
     std::vector<double> hist = m.vx_hist_z;
     hist.insert(hist.end(), m.vz_hist_z.begin(), m.vz_hist_z.end());
-    result.checks.push_back(worst_z_check("Maxwellian P(vx), P(vz): every velocity bin", hist, dof, rate, false));
-    result.checks.push_back({"POWER r = 0.98 column: K = 1 - 1/(2N)", p.kinetic.mean, p.kinetic.error, 1.0 - 0.5 / n,
-                             0.0, tp, true, "the r = 1 expectation applied to r = 0.98 must fail"});
-    result.checks.push_back(worst_z_check("POWER r = 0.98 column: <m vz^2>(z) = k_B T0", p.vz2_z, power_dof, rate, true));
+    result.checks.push_back(
+        worst_z_check("Maxwellian P(vx), P(vz): every velocity bin", hist, dof, rate, false));
+    result.checks.push_back({"POWER r = 0.98 column: K = 1 - 1/(2N)", p.kinetic.mean,
+                             p.kinetic.error, 1.0 - 0.5 / n, 0.0, tp, true,
+                             "the r = 1 expectation applied to r = 0.98 must fail"});
+    result.checks.push_back(worst_z_check("POWER r = 0.98 column: <m vz^2>(z) = k_B T0", p.vz2_z,
+                                          power_dof, rate, true));
     std::vector<double> power_hist = p.vx_hist_z;
     power_hist.insert(power_hist.end(), p.vz_hist_z.begin(), p.vz_hist_z.end());
-    result.checks.push_back(worst_z_check("POWER r = 0.98 column: Maxwellian at T0", power_hist, power_dof, rate, true));
+    result.checks.push_back(worst_z_check("POWER r = 0.98 column: Maxwellian at T0", power_hist,
+                                          power_dof, rate, true));
     result.tables.push_back(m.heights);
     result.tables.push_back(m.velocities);
-    result.notes.push_back("the exactly conserved total x-momentum (zero) lowers <m vx^2> by the factor 1 - 1/N = " +
-                           std::to_string(vx2) + ": included in the expectation");
-    result.notes.push_back("height bins need >= 200 disk-samples in every realization; velocity bins with "
-                           "Maxwellian probability > 1e-4");
+    result.notes.push_back(
+        "the exactly conserved total x-momentum (zero) lowers <m vx^2> by the factor 1 - 1/N = " +
+        std::to_string(vx2) + ": included in the expectation");
+    result.notes.push_back(
+        "height bins need >= 200 disk-samples in every realization; velocity bins with "
+        "Maxwellian probability > 1e-4");
     for (const auto* ensemble : {&runs, &power_runs})
-        for (const Realization& r : *ensemble) result.events += static_cast<double>(r.counts_end.events);
+        for (const Realization& r : *ensemble)
+            result.events += static_cast<double>(r.counts_end.events);
     return result;
 }
 

@@ -26,7 +26,8 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 
 struct Scaled {
     double gravity = 0.0, c = 0.0;
-    std::vector<double> response_omega_hat, chi_real, chi_real_error, chi_imag, chi_imag_error, chi_raw, chi_raw_error;
+    std::vector<double> response_omega_hat, chi_real, chi_real_error, chi_imag, chi_imag_error,
+        chi_raw, chi_raw_error;
     std::vector<double> omega_hat, s_hat, s_hat_error, s_raw, s_raw_error;
     MeanError kinetic, height, com;
 };
@@ -47,8 +48,9 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
         scene.sample_interval = c_over_g_nominal / 28.0; // the same grid in omega_hat for every g
         scene.profile_bin_width = 1.0;
         const EngineState start = equilibrate(scene, 40.0 * c_over_g_nominal);
-        const StationaryMeasurement m = measure_stationary(scene, start, realizations, 10.0 * c_over_g_nominal, 1024,
-                                                           segments, options, "g = " + std::to_string(g));
+        const StationaryMeasurement m =
+            measure_stationary(scene, start, realizations, 10.0 * c_over_g_nominal, 1024, segments,
+                               options, "g = " + std::to_string(g));
         result.events += m.events;
         Scaled s;
         s.gravity = g;
@@ -63,14 +65,16 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
         const double fixed = 4.0 * std::pow(std::sqrt(2.0) / 0.01, 3) * 0.5 / scene.particles;
         // The response from gravity steps dg/g = +-0.2 (averaged: no first-order term), scaled
         // as chi_hat = chi M g^2/c^2 at omega_hat = omega c/g (the paper's Eqs. scaledchi).
-        analysis::FrequencyGrid grid{m.spectrum.frequency_resolution(), m.spectrum.first_reliable_bin, 0};
+        analysis::FrequencyGrid grid{m.spectrum.frequency_resolution(),
+                                     m.spectrum.first_reliable_bin, 0};
         while (grid.omega(grid.count) * c_over_g_nominal <= 6.0) ++grid.count;
-        const ResponseMeasurement response =
-            measure_response(scene, start, 0.2, full ? 800 : 200, 10.0 * c_over_g_nominal, 12.0 * c_over_g_nominal,
-                             8.0 * c_over_g_nominal, grid, m.height.mean, options, "g = " + std::to_string(g));
+        const ResponseMeasurement response = measure_response(
+            scene, start, 0.2, full ? 800 : 200, 10.0 * c_over_g_nominal, 12.0 * c_over_g_nominal,
+            8.0 * c_over_g_nominal, grid, m.height.mean, options, "g = " + std::to_string(g));
         result.events += response.events;
         const double chi_scale = scene.particles * g * g / (s.c * s.c);
-        const double chi_fixed = scene.particles * 0.01 * 0.01 / 2.0; // g = 0.01, c^2 = 2: power check
+        const double chi_fixed =
+            scene.particles * 0.01 * 0.01 / 2.0; // g = 0.01, c^2 = 2: power check
         for (std::size_t j = 0; j < grid.count; ++j) {
             s.response_omega_hat.push_back(grid.omega(j) * c_over_g);
             s.chi_real.push_back(response.response.real_part[j] * chi_scale);
@@ -94,7 +98,8 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     // independent) in [0.4, 8], interpolating the other spectrum onto the middle one's bins.
     const Scaled& reference = scaled[1];
     std::vector<double> z_collapse, z_unscaled;
-    Table table{"scaled_spectra", {"omega_hat"}, {}, "S_hat(omega_hat) for each g (the paper's Eq. scps)"};
+    Table table{
+        "scaled_spectra", {"omega_hat"}, {}, "S_hat(omega_hat) for each g (the paper's Eq. scps)"};
     for (const Scaled& s : scaled) {
         table.columns.push_back("S_hat_g" + std::to_string(s.gravity));
         table.columns.push_back("S_hat_g" + std::to_string(s.gravity) + "_error");
@@ -111,18 +116,25 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
         if (w < 0.4 || w > 8.0 || k % 2) continue;
         for (const std::size_t other : {0u, 2u}) {
             const Scaled& s = scaled[other];
-            const double a = interpolate(s.omega_hat, s.s_hat, w), ea = interpolate(s.omega_hat, s.s_hat_error, w);
-            z_collapse.push_back((a - reference.s_hat[k]) / std::hypot(ea, reference.s_hat_error[k]));
-            const double b = interpolate(s.omega_hat, s.s_raw, w), eb = interpolate(s.omega_hat, s.s_raw_error, w);
+            const double a = interpolate(s.omega_hat, s.s_hat, w),
+                         ea = interpolate(s.omega_hat, s.s_hat_error, w);
+            z_collapse.push_back((a - reference.s_hat[k]) /
+                                 std::hypot(ea, reference.s_hat_error[k]));
+            const double b = interpolate(s.omega_hat, s.s_raw, w),
+                         eb = interpolate(s.omega_hat, s.s_raw_error, w);
             // Unscaled: S on the same omega_hat bins but normalised with the g = 0.01 scales.
-            z_unscaled.push_back((b - reference.s_raw[k]) / std::hypot(eb, reference.s_raw_error[k]));
+            z_unscaled.push_back((b - reference.s_raw[k]) /
+                                 std::hypot(eb, reference.s_raw_error[k]));
         }
     }
     result.tables.push_back(table);
     // chi_hat', chi_hat'' of each g against the middle g on its bins (every third: the response
     // resolution 2 pi / T_int spans ~3 bins), omega_hat in [0.4, 6].
     std::vector<double> z_chi, z_chi_unscaled;
-    Table chi_table{"scaled_response", {"omega_hat"}, {}, "chi_hat', chi_hat'' (the paper's Eqs. scaledchi) per g"};
+    Table chi_table{"scaled_response",
+                    {"omega_hat"},
+                    {},
+                    "chi_hat', chi_hat'' (the paper's Eqs. scaledchi) per g"};
     for (const Scaled& s : scaled)
         for (const char* part : {"chi_hat_real_g", "chi_hat_imag_g"}) {
             chi_table.columns.push_back(part + std::to_string(s.gravity));
@@ -141,42 +153,51 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
         if (w < 0.4 || k % 3) continue;
         for (const std::size_t other : {0u, 2u}) {
             const Scaled& s = scaled[other];
-            for (const auto& [value, error] : {std::pair{&Scaled::chi_real, &Scaled::chi_real_error},
-                                               std::pair{&Scaled::chi_imag, &Scaled::chi_imag_error}}) {
+            for (const auto& [value, error] :
+                 {std::pair{&Scaled::chi_real, &Scaled::chi_real_error},
+                  std::pair{&Scaled::chi_imag, &Scaled::chi_imag_error}}) {
                 const double a = interpolate(s.response_omega_hat, s.*value, w);
                 const double ea = interpolate(s.response_omega_hat, s.*error, w);
                 if (std::isnan(a)) continue;
-                z_chi.push_back((a - (reference.*value)[k]) / std::hypot(ea, (reference.*error)[k]));
+                z_chi.push_back((a - (reference.*value)[k]) /
+                                std::hypot(ea, (reference.*error)[k]));
             }
             const double b = interpolate(s.response_omega_hat, s.chi_raw, w);
             const double eb = interpolate(s.response_omega_hat, s.chi_raw_error, w);
             if (!std::isnan(b))
-                z_chi_unscaled.push_back((b - reference.chi_raw[k]) / std::hypot(eb, reference.chi_raw_error[k]));
+                z_chi_unscaled.push_back((b - reference.chi_raw[k]) /
+                                         std::hypot(eb, reference.chi_raw_error[k]));
         }
     }
     result.tables.push_back(chi_table);
 
     const double rate = case_false_failure_rate / 3;
     const int dof = realizations - 1;
-    result.checks.push_back(worst_z_check("S_hat(omega_hat) collapses for g = 0.005, 0.01, 0.02", z_collapse, dof,
-                                          rate, false));
-    result.checks.push_back(worst_z_check("POWER without the (c/g)^3 K_COMz/M scaling of S", z_unscaled, dof, rate, true));
-    result.checks.push_back(worst_z_check("chi_hat', chi_hat''(omega_hat) collapse for the three g", z_chi,
-                                          full ? 799 : 199, rate, false));
-    result.checks.push_back(worst_z_check("POWER without the M g^2/c^2 scaling of chi''", z_chi_unscaled,
-                                          full ? 799 : 199, rate, true));
+    result.checks.push_back(worst_z_check("S_hat(omega_hat) collapses for g = 0.005, 0.01, 0.02",
+                                          z_collapse, dof, rate, false));
+    result.checks.push_back(worst_z_check("POWER without the (c/g)^3 K_COMz/M scaling of S",
+                                          z_unscaled, dof, rate, true));
+    result.checks.push_back(worst_z_check("chi_hat', chi_hat''(omega_hat) collapse for the three g",
+                                          z_chi, full ? 799 : 199, rate, false));
+    result.checks.push_back(worst_z_check("POWER without the M g^2/c^2 scaling of chi''",
+                                          z_chi_unscaled, full ? 799 : 199, rate, true));
 
     // Z_bar - K_bar/(m g): the same constant for the three g (pairs with the middle g).
-    Table heights{"height_vs_kinetic", {"g", "K_bar", "K_bar_error", "Z_bar", "Z_bar_error", "Z_minus_K_over_mg"}, {},
-                  "mean height [sigma] and kinetic energy per disk [k_B T0] for each g (the paper's Fig. 3)"};
+    Table heights{
+        "height_vs_kinetic",
+        {"g", "K_bar", "K_bar_error", "Z_bar", "Z_bar_error", "Z_minus_K_over_mg"},
+        {},
+        "mean height [sigma] and kinetic energy per disk [k_B T0] for each g (the paper's Fig. 3)"};
     std::vector<double> z_offset, z_offset_power;
-    auto offset = [](const Scaled& s, double slope) { return s.height.mean - slope * s.kinetic.mean / s.gravity; };
+    auto offset = [](const Scaled& s, double slope) {
+        return s.height.mean - slope * s.kinetic.mean / s.gravity;
+    };
     auto offset_error = [](const Scaled& s, double slope) {
         return std::hypot(s.height.error, slope * s.kinetic.error / s.gravity);
     };
     for (const Scaled& s : scaled)
-        heights.rows.push_back({s.gravity, s.kinetic.mean, s.kinetic.error, s.height.mean, s.height.error,
-                                offset(s, 1.0)});
+        heights.rows.push_back({s.gravity, s.kinetic.mean, s.kinetic.error, s.height.mean,
+                                s.height.error, offset(s, 1.0)});
     for (const std::size_t other : {0u, 2u}) {
         const Scaled& s = scaled[other];
         z_offset.push_back((offset(s, 1.0) - offset(reference, 1.0)) /
@@ -185,12 +206,15 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
                                  std::hypot(offset_error(s, 0.95), offset_error(reference, 0.95)));
     }
     result.tables.push_back(heights);
-    result.checks.push_back(worst_z_check("Z_bar = K_bar/(m g) + const, same const for the three g", z_offset, dof,
-                                          rate, false));
-    result.checks.push_back(worst_z_check("POWER Z_bar = 0.95 K_bar/(m g) + const", z_offset_power, dof, rate, true));
-    result.notes.push_back("r = 1, N_z = 2 (N = 200, L = 100); sample interval (c/g)/28 for every g, Hann segments "
-                           "of 1024 samples per realization; chi from dg/g = +-0.2 steps (200 per sign and g); the const's finite-density correction, ~N_z pi/4 sigma "
-                           "to first order, does not depend on g; its g dependence is of order N_z^2 m g sigma/k_B T");
+    result.checks.push_back(worst_z_check("Z_bar = K_bar/(m g) + const, same const for the three g",
+                                          z_offset, dof, rate, false));
+    result.checks.push_back(
+        worst_z_check("POWER Z_bar = 0.95 K_bar/(m g) + const", z_offset_power, dof, rate, true));
+    result.notes.push_back(
+        "r = 1, N_z = 2 (N = 200, L = 100); sample interval (c/g)/28 for every g, Hann segments "
+        "of 1024 samples per realization; chi from dg/g = +-0.2 steps (200 per sign and g); the "
+        "const's finite-density correction, ~N_z pi/4 sigma "
+        "to first order, does not depend on g; its g dependence is of order N_z^2 m g sigma/k_B T");
     return result;
 }
 

@@ -39,8 +39,10 @@ WatchdogOutcome run_without_tc(Scene scene, double duration) {
 }
 
 bool names_everything(const std::string& message) {
-    return message.find("stalled clock") != std::string::npos && message.find("at t = ") != std::string::npos &&
-           message.find(" events") != std::string::npos && message.find("disk ") != std::string::npos;
+    return message.find("stalled clock") != std::string::npos &&
+           message.find("at t = ") != std::string::npos &&
+           message.find(" events") != std::string::npos &&
+           message.find("disk ") != std::string::npos;
 }
 
 } // namespace
@@ -48,19 +50,21 @@ bool names_everything(const std::string& message) {
 CaseResult stability(const CaseOptions& options) {
     const bool full = options.scale == Scale::full;
     CaseResult result;
-    const Scene collapsing = column_scene("stability: r = 0.3", 50, 10.0, 0.05, 0.3, options.seed + 3);
+    const Scene collapsing =
+        column_scene("stability: r = 0.3", 50, 10.0, 0.05, 0.3, options.seed + 3);
 
     const WatchdogOutcome caught = run_without_tc(collapsing, 1000.0);
     result.events += caught.events;
     result.checks.push_back({"no TC, r = 0.3: watchdog stops the run, naming t, events, disks",
-                             caught.stopped && names_everything(caught.message) ? 1.0 : 0.0, 0.0, 1.0, 0.0, 0.5,
-                             false, caught.message});
+                             caught.stopped && names_everything(caught.message) ? 1.0 : 0.0, 0.0,
+                             1.0, 0.0, 0.5, false, caught.message});
     Scene gentle = collapsing;
     gentle.restitution = 0.99;
     const WatchdogOutcome quiet_run = run_without_tc(gentle, 200.0);
     result.events += quiet_run.events;
-    result.checks.push_back({"POWER no TC, r = 0.99: 'watchdog stops the run'", quiet_run.stopped ? 1.0 : 0.0, 0.0, 1.0,
-                             0.0, 0.5, true, "a scene that does not collapse must run to the end"});
+    result.checks.push_back({"POWER no TC, r = 0.99: 'watchdog stops the run'",
+                             quiet_run.stopped ? 1.0 : 0.0, 0.0, 1.0, 0.0, 0.5, true,
+                             "a scene that does not collapse must run to the end"});
 
     // With the TC guard: K for t_c = 1e-6 and 1e-5 (default), from independent realizations.
     const int realizations = full ? 512 : 128;
@@ -84,14 +88,17 @@ CaseResult stability(const CaseOptions& options) {
     const double difference = kinetic[1].mean - kinetic[0].mean;
     const double error = std::hypot(kinetic[0].error, kinetic[1].error);
     const double threshold = z_threshold(case_false_failure_rate / 4, 1, realizations - 1);
-    result.checks.push_back({"TC: K(t_c = 1e-5) - K(t_c = 1e-6) = 0 [k_B T0]", difference, error, 0.0, 0.0, threshold,
-                             false, "K(1e-6) = " + std::to_string(kinetic[0].mean) + " +- " +
-                                        std::to_string(kinetic[0].error)});
+    result.checks.push_back({"TC: K(t_c = 1e-5) - K(t_c = 1e-6) = 0 [k_B T0]", difference, error,
+                             0.0, 0.0, threshold, false,
+                             "K(1e-6) = " + std::to_string(kinetic[0].mean) + " +- " +
+                                 std::to_string(kinetic[0].error)});
     result.checks.push_back({"POWER TC: the same difference against 10% of K", difference, error,
                              0.10 * kinetic[0].mean, 0.0, threshold, true,
                              "the comparison resolves a 10% dependence on t_c"});
-    result.notes.push_back("measured once at quick scale (seed 1): t_c = 1e-4 raises K by 7.1e-4 +- 1.0e-4 (4.4%, 7 "
-                           "sigma) against t_c = 1e-5; the default 1e-5 is the largest t_c that leaves this column unchanged");
+    result.notes.push_back(
+        "measured once at quick scale (seed 1): t_c = 1e-4 raises K by 7.1e-4 +- 1.0e-4 (4.4%, 7 "
+        "sigma) against t_c = 1e-5; the default 1e-5 is the largest t_c that leaves this column "
+        "unchanged");
     response_linearity(options, result);
     return result;
 }

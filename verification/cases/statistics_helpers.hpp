@@ -30,9 +30,10 @@ inline Check worst_z_check(const std::string& quantity, const std::vector<double
     double worst = 0.0;
     for (double z : z_scores)
         if (!(std::fabs(z) <= std::fabs(worst))) worst = z;
-    Check check{quantity, worst, 1.0, 0.0, 0.0,
-                z_threshold(false_failure_rate, static_cast<int>(z_scores.size()), dof), power,
-                "worst of " + std::to_string(z_scores.size()) + " z-scores (Bonferroni)"};
+    Check check{quantity, worst,
+                1.0,      0.0,
+                0.0,      z_threshold(false_failure_rate, static_cast<int>(z_scores.size()), dof),
+                power,    "worst of " + std::to_string(z_scores.size()) + " z-scores (Bonferroni)"};
     if (z_scores.empty()) check.measured = std::nan("");
     return check;
 }
