@@ -12,6 +12,7 @@ add_library(gfdr_analysis STATIC
   src/statistics.cpp
   src/step_response.cpp
   src/velocity_distribution.cpp
+  src/windowed_fdr.cpp
 )
 target_include_directories(gfdr_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # FFTW and GSL are implementation details: private, so users of the headers never see them.
@@ -48,6 +49,8 @@ gfdr_add_gtest(analysis_spectrum_test SOURCES tests/spectrum_test.cpp
 gfdr_add_gtest(analysis_step_response_test SOURCES tests/step_response_test.cpp
                LIBS gfdr_analysis LABELS unit)
 gfdr_add_gtest(analysis_fdr_test SOURCES tests/fdr_test.cpp
+               LIBS gfdr_analysis LABELS unit)
+gfdr_add_gtest(analysis_windowed_fdr_test SOURCES tests/windowed_fdr_test.cpp
                LIBS gfdr_analysis LABELS unit)
 gfdr_add_gtest(analysis_langevin_fit_test SOURCES tests/langevin_fit_test.cpp
                LIBS gfdr_analysis LABELS unit)

@@ -8,12 +8,14 @@
 #include "realization_file.hpp"
 #include "scaling.hpp"
 #include "velocity_distribution.hpp"
+#include "windowed_fdr.hpp"
 
 #include <gsl/gsl_cdf.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace gfdr::reproduce {
 namespace {
@@ -669,10 +671,67 @@ FigureOutput figure9(Campaign& campaign) {
     return f;
 }
 
-// lhs = omega S / 2 T_eff and rhs = chi'' with the band statistic over [low, high] (omega_hat).
+// The chi'' the FDR predicts for the response estimator (windowed_fdr.hpp): from the stationary
+// records' autocovariance, through the windows of the +dg and -dg estimates (lambda = 1 +- dg/g
+// stretches each in the unperturbed time) and averaged as their estimates are. Jackknife over
+// the campaign's groups of stationary realizations (realization r in group r % groups, as the
+// stationary measurement groups them: its T_eff are per group).
+std::pair<std::vector<double>, std::vector<double>>
+windowed_prediction(Campaign& campaign, SceneData& d, const analysis::FrequencyGrid& grid) {
+    const double dt = d.scene.sample_interval, step = campaign.sizes().relative_step;
+    const double window = campaign.sizes().integration * d.base.time_scale;
+    const double record = static_cast<double>(d.runs["plus"].front().samples.size()) * dt;
+    const double tail = record - window;
+    const auto lags = static_cast<std::size_t>(std::ceil((1.0 + step) * record / dt)) + 1;
+    const auto records = sample_series(d.runs["stationary"], &SystemSample::Z);
+    const auto& temperatures = d.stationary.effective_temperature;
+    const std::size_t groups = temperatures.size();
+    if (groups < 2 || groups > records.size())
+        throw ConfigError(d.scene.source + ": the FDR prediction needs >= 2 groups of records");
+    std::vector<std::vector<double>> group_c(groups, std::vector<double>(lags, 0.0));
+    std::vector<double> group_t(groups, 0.0), group_n(groups, 0.0);
+    for (std::size_t r = 0; r < records.size(); ++r) {
+        const auto c = analysis::mean_autocovariance({records[r]}, d.stationary.height.mean, lags);
+        for (std::size_t k = 0; k < lags; ++k) group_c[r % groups][k] += c[k];
+        group_n[r % groups] += 1.0;
+    }
+    for (std::size_t g = 0; g < groups; ++g) group_t[g] = temperatures[g] * group_n[g];
+    auto predict = [&](std::size_t left_out) {
+        std::vector<double> c(lags, 0.0);
+        double t = 0.0, n = 0.0;
+        for (std::size_t g = 0; g < groups; ++g) {
+            if (g == left_out) continue;
+            for (std::size_t k = 0; k < lags; ++k) c[k] += group_c[g][k];
+            t += group_t[g];
+            n += group_n[g];
+        }
+        for (double& v : c) v /= n;
+        std::vector<double> out(grid.count, 0.0);
+        for (const double lambda : {1.0 + step, 1.0 - step}) {
+            const auto p = analysis::windowed_fdr_prediction(c, dt, t / n, lambda * window,
+                                                             lambda * tail, grid);
+            for (std::size_t j = 0; j < grid.count; ++j) out[j] += 0.5 * p[j];
+        }
+        return out;
+    };
+    const auto all = predict(groups);
+    std::vector<double> error(grid.count, 0.0), mean(grid.count, 0.0);
+    std::vector<std::vector<double>> loo;
+    for (std::size_t g = 0; g < groups; ++g) loo.push_back(predict(g));
+    const double G = static_cast<double>(groups);
+    for (std::size_t j = 0; j < grid.count; ++j) {
+        for (const auto& p : loo) mean[j] += p[j] / G;
+        for (const auto& p : loo) error[j] += (p[j] - mean[j]) * (p[j] - mean[j]);
+        error[j] = std::sqrt((G - 1.0) / G * error[j]);
+    }
+    return {all, error};
+}
+
+// lhs = omega S / 2 T_eff and rhs = chi'' with the band statistic over [low, high] (omega_hat);
+// `matched`: the same statistic with the FDR's prediction through the response window as lhs.
 struct FdrPanel {
     json panel;
-    analysis::ChiSquareSummary band;
+    analysis::ChiSquareSummary band, matched;
 };
 FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat,
                    double high_hat) {
@@ -687,19 +746,41 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
         2.0 * M_PI / (1.1 * campaign.sizes().integration * d.base.time_scale));
     const auto band =
         analysis::fdr_band_statistic(fdr, low_hat / time_scale, high_hat / time_scale, stride);
-    return {panel(title, "omega", "omega S / 2 T_eff, chi''",
-                  json::array(
-                      {series("omega S / 2 T_eff", "points", fdr.angular_frequency, fdr.lhs,
-                              fdr.lhs_error),
-                       series("chi''", "points", fdr.angular_frequency, fdr.rhs, fdr.rhs_error)})),
-            band};
+    analysis::FdrComparison matched = fdr;
+    std::tie(matched.lhs, matched.lhs_error) = windowed_prediction(campaign, d, grid);
+    const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
+    const double rhs_dof = static_cast<double>(m.response.realizations) - 1.0;
+    for (std::size_t j = 0; j < grid.count; ++j) {
+        const double var_l = matched.lhs_error[j] * matched.lhs_error[j];
+        const double var_r = matched.rhs_error[j] * matched.rhs_error[j];
+        matched.z_score[j] = (matched.lhs[j] - matched.rhs[j]) / std::sqrt(var_l + var_r);
+        matched.dof[j] = analysis::welch_satterthwaite_dof(var_l, lhs_dof, var_r, rhs_dof);
+    }
+    const auto matched_band =
+        analysis::fdr_band_statistic(matched, low_hat / time_scale, high_hat / time_scale, stride);
+    return {
+        panel(title, "omega", "omega S / 2 T_eff, chi''",
+              json::array({series("omega S / 2 T_eff", "points", fdr.angular_frequency, fdr.lhs,
+                                  fdr.lhs_error),
+                           series("chi''", "points", fdr.angular_frequency, fdr.rhs, fdr.rhs_error),
+                           series("FDR through the response window", "line",
+                                  matched.angular_frequency, matched.lhs, matched.lhs_error)})),
+        band, matched_band};
 }
 
 FigureOutput figure10(Campaign& campaign) {
     FigureOutput f{10, {}, {}};
     SceneData& d = campaign.scene(1.0, 1e-2);
     const FdrPanel p = fdr_panel(campaign, d, "r = 1, g = 1e-2", 0.0, 8.0);
-    f.claims.push_back(p_claim(10, "r = 1: the FDR holds at every omega (omega_hat <= 8)", p.band));
+    f.claims.push_back(
+        p_claim(10,
+                "r = 1: the FDR holds at every omega (omega_hat <= 8), chi'' against the FDR's "
+                "prediction through the response window",
+                p.matched));
+    f.claims.push_back(p_claim(10,
+                               "r = 1: as plotted, omega S / 2 T_eff (spectrum resolution) against "
+                               "chi'' (response window): holds where the window resolves the peak",
+                               p.band));
     f.claims.push_back(z_claim(10, "r = 1: T_eff = 2 K_COMz = T0", 1.0,
                                d.stationary.temperature.mean, d.stationary.temperature.error));
     f.data = {{"title", "FDR at r = 1 (equilibrium)"}, {"panels", json::array({p.panel})}};
@@ -720,8 +801,13 @@ FigureOutput figure11(Campaign& campaign) {
         // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
         const FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
         panels.push_back(p.panel);
-        f.claims.push_back(
-            p_claim(11, "FDR holds near the peak (omega_hat in [1, 4]), " + label_r(r), p.band));
+        f.claims.push_back(p_claim(11,
+                                   "FDR holds near the peak (omega_hat in [1, 4]), " + label_r(r) +
+                                       ", chi'' against the FDR through the response window",
+                                   p.matched));
+        f.claims.push_back(p_claim(
+            11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
+            p.band));
         const double t = d.stationary.kinetic.mean, te = d.stationary.temperature.mean;
         r_list.push_back(r);
         ratio.push_back(te / t);
