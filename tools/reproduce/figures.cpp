@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <tuple>
 
 namespace gfdr::reproduce {
@@ -675,8 +676,9 @@ FigureOutput figure9(Campaign& campaign) {
 // records' autocovariance, through the windows of the +dg and -dg estimates (lambda = 1 +- dg/g
 // stretches each in the unperturbed time) and averaged as their estimates are. Jackknife over
 // the campaign's groups of stationary realizations (realization r in group r % groups, as the
-// stationary measurement groups them: its T_eff are per group).
-std::pair<std::vector<double>, std::vector<double>>
+// stationary measurement groups them: its T_eff are per group). None when the stationary
+// records are shorter than the stretched step records (tiny test campaigns).
+std::optional<std::pair<std::vector<double>, std::vector<double>>>
 windowed_prediction(Campaign& campaign, SceneData& d, const analysis::FrequencyGrid& grid) {
     const double dt = d.scene.sample_interval, step = campaign.sizes().relative_step;
     const double window = campaign.sizes().integration * d.base.time_scale;
@@ -684,6 +686,8 @@ windowed_prediction(Campaign& campaign, SceneData& d, const analysis::FrequencyG
     const double tail = record - window;
     const auto lags = static_cast<std::size_t>(std::ceil((1.0 + step) * record / dt)) + 1;
     const auto records = sample_series(d.runs["stationary"], &SystemSample::Z);
+    for (const auto& z : records)
+        if (z.size() < lags) return std::nullopt;
     const auto& temperatures = d.stationary.effective_temperature;
     const std::size_t groups = temperatures.size();
     if (groups < 2 || groups > records.size())
@@ -724,14 +728,16 @@ windowed_prediction(Campaign& campaign, SceneData& d, const analysis::FrequencyG
         for (const auto& p : loo) error[j] += (p[j] - mean[j]) * (p[j] - mean[j]);
         error[j] = std::sqrt((G - 1.0) / G * error[j]);
     }
-    return {all, error};
+    return std::pair{all, error};
 }
 
 // lhs = omega S / 2 T_eff and rhs = chi'' with the band statistic over [low, high] (omega_hat);
-// `matched`: the same statistic with the FDR's prediction through the response window as lhs.
+// `matched`: the same statistic with the FDR's prediction through the response window as lhs
+// (none if the stationary records are too short for it).
 struct FdrPanel {
     json panel;
-    analysis::ChiSquareSummary band, matched;
+    analysis::ChiSquareSummary band;
+    std::optional<analysis::ChiSquareSummary> matched;
 };
 FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat,
                    double high_hat) {
@@ -746,8 +752,16 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
         2.0 * M_PI / (1.1 * campaign.sizes().integration * d.base.time_scale));
     const auto band =
         analysis::fdr_band_statistic(fdr, low_hat / time_scale, high_hat / time_scale, stride);
+    FdrPanel out{panel(title, "omega", "omega S / 2 T_eff, chi''",
+                       json::array({series("omega S / 2 T_eff", "points", fdr.angular_frequency,
+                                           fdr.lhs, fdr.lhs_error),
+                                    series("chi''", "points", fdr.angular_frequency, fdr.rhs,
+                                           fdr.rhs_error)})),
+                 band, std::nullopt};
+    const auto prediction = windowed_prediction(campaign, d, grid);
+    if (!prediction) return out;
     analysis::FdrComparison matched = fdr;
-    std::tie(matched.lhs, matched.lhs_error) = windowed_prediction(campaign, d, grid);
+    std::tie(matched.lhs, matched.lhs_error) = *prediction;
     const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
     const double rhs_dof = static_cast<double>(m.response.realizations) - 1.0;
     for (std::size_t j = 0; j < grid.count; ++j) {
@@ -756,27 +770,24 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
         matched.z_score[j] = (matched.lhs[j] - matched.rhs[j]) / std::sqrt(var_l + var_r);
         matched.dof[j] = analysis::welch_satterthwaite_dof(var_l, lhs_dof, var_r, rhs_dof);
     }
-    const auto matched_band =
+    out.matched =
         analysis::fdr_band_statistic(matched, low_hat / time_scale, high_hat / time_scale, stride);
-    return {
-        panel(title, "omega", "omega S / 2 T_eff, chi''",
-              json::array({series("omega S / 2 T_eff", "points", fdr.angular_frequency, fdr.lhs,
-                                  fdr.lhs_error),
-                           series("chi''", "points", fdr.angular_frequency, fdr.rhs, fdr.rhs_error),
-                           series("FDR through the response window", "line",
-                                  matched.angular_frequency, matched.lhs, matched.lhs_error)})),
-        band, matched_band};
+    out.panel["series"].push_back(series("FDR through the response window", "line",
+                                         matched.angular_frequency, matched.lhs,
+                                         matched.lhs_error));
+    return out;
 }
 
 FigureOutput figure10(Campaign& campaign) {
     FigureOutput f{10, {}, {}};
     SceneData& d = campaign.scene(1.0, 1e-2);
     const FdrPanel p = fdr_panel(campaign, d, "r = 1, g = 1e-2", 0.0, 8.0);
-    f.claims.push_back(
-        p_claim(10,
-                "r = 1: the FDR holds at every omega (omega_hat <= 8), chi'' against the FDR's "
-                "prediction through the response window",
-                p.matched));
+    if (p.matched)
+        f.claims.push_back(
+            p_claim(10,
+                    "r = 1: the FDR holds at every omega (omega_hat <= 8), chi'' against the FDR's "
+                    "prediction through the response window",
+                    *p.matched));
     f.claims.push_back(p_claim(10,
                                "r = 1: as plotted, omega S / 2 T_eff (spectrum resolution) against "
                                "chi'' (response window): holds where the window resolves the peak",
@@ -801,10 +812,12 @@ FigureOutput figure11(Campaign& campaign) {
         // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
         const FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
         panels.push_back(p.panel);
-        f.claims.push_back(p_claim(11,
-                                   "FDR holds near the peak (omega_hat in [1, 4]), " + label_r(r) +
-                                       ", chi'' against the FDR through the response window",
-                                   p.matched));
+        if (p.matched)
+            f.claims.push_back(p_claim(11,
+                                       "FDR holds near the peak (omega_hat in [1, 4]), " +
+                                           label_r(r) +
+                                           ", chi'' against the FDR through the response window",
+                                       *p.matched));
         f.claims.push_back(p_claim(
             11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
             p.band));
