@@ -762,14 +762,9 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
     if (!prediction) return out;
     analysis::FdrComparison matched = fdr;
     std::tie(matched.lhs, matched.lhs_error) = *prediction;
-    const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
-    const double rhs_dof = static_cast<double>(m.response.realizations) - 1.0;
-    for (std::size_t j = 0; j < grid.count; ++j) {
-        const double var_l = matched.lhs_error[j] * matched.lhs_error[j];
-        const double var_r = matched.rhs_error[j] * matched.rhs_error[j];
-        matched.z_score[j] = (matched.lhs[j] - matched.rhs[j]) / std::sqrt(var_l + var_r);
-        matched.dof[j] = analysis::welch_satterthwaite_dof(var_l, lhs_dof, var_r, rhs_dof);
-    }
+    analysis::score_fdr(matched,
+                        static_cast<double>(d.stationary.effective_temperature.size()) - 1.0,
+                        static_cast<double>(m.response.realizations) - 1.0);
     out.matched =
         analysis::fdr_band_statistic(matched, low_hat / time_scale, high_hat / time_scale, stride);
     out.panel["series"].push_back(series("FDR through the response window", "line",

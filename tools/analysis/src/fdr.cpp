@@ -35,10 +35,6 @@ FdrComparison compare_fdr(const SpectrumEstimate& spectrum, std::span<const doub
     out.lhs_error.resize(n);
     out.rhs = response.imag_part;
     out.rhs_error = response.imag_error;
-    out.z_score.resize(n);
-    out.dof.resize(n);
-    const double lhs_dof = r - 1.0;
-    const double rhs_dof = static_cast<double>(step_realizations) - 1.0;
     for (std::size_t j = 0; j < n; ++j) {
         const std::size_t k = grid.first_index + j;
         const double omega = spectrum.angular_frequency[k];
@@ -57,13 +53,21 @@ FdrComparison compare_fdr(const SpectrumEstimate& spectrum, std::span<const doub
         double spread = 0.0;
         for (double v : leave_one_out) spread += (v - mean_loo) * (v - mean_loo);
         out.lhs_error[j] = std::sqrt((r - 1.0) / r * spread);
-
-        const double var_l = out.lhs_error[j] * out.lhs_error[j];
-        const double var_r = out.rhs_error[j] * out.rhs_error[j];
-        out.z_score[j] = (out.lhs[j] - out.rhs[j]) / std::sqrt(var_l + var_r);
-        out.dof[j] = welch_satterthwaite_dof(var_l, lhs_dof, var_r, rhs_dof);
     }
+    score_fdr(out, r - 1.0, static_cast<double>(step_realizations) - 1.0);
     return out;
+}
+
+void score_fdr(FdrComparison& fdr, double lhs_dof, double rhs_dof) {
+    const std::size_t n = fdr.lhs.size();
+    fdr.z_score.resize(n);
+    fdr.dof.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        const double var_l = fdr.lhs_error[j] * fdr.lhs_error[j];
+        const double var_r = fdr.rhs_error[j] * fdr.rhs_error[j];
+        fdr.z_score[j] = (fdr.lhs[j] - fdr.rhs[j]) / std::sqrt(var_l + var_r);
+        fdr.dof[j] = welch_satterthwaite_dof(var_l, lhs_dof, var_r, rhs_dof);
+    }
 }
 
 std::size_t band_stride(double bin_spacing, std::size_t spectrum_stride,

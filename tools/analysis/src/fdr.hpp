@@ -37,6 +37,10 @@ FdrComparison compare_fdr(const SpectrumEstimate& spectrum,
                           const FrequencyResponse& response, const FrequencyGrid& grid,
                           std::size_t step_realizations);
 
+// Fills z_score and dof from lhs, rhs and their errors, with lhs_dof and rhs_dof the dofs of
+// the two error estimates (what compare_fdr does; for another left side, e.g. windowed_fdr).
+void score_fdr(FdrComparison& fdr, double lhs_dof, double rhs_dof);
+
 // Smallest stride (in bins of spacing Δω) so that chosen bins are ≥ both resolutions apart.
 std::size_t band_stride(double bin_spacing, std::size_t spectrum_stride,
                         double response_resolution);
