@@ -74,20 +74,10 @@ nlohmann::json fdr_fit(const Setup& s, const StationaryMeasurement& stationary,
         grid.spacing, analysis::independent_bin_stride(stationary.spectrum.window),
         response_resolution);
     const auto band = analysis::fdr_band_statistic(fdr, grid.omega(0), s.omega_high, stride);
-    double kappa = 1.0, kappa_error = 0.0;
-    for (int iteration = 0; iteration < 30; ++iteration) {
-        double numerator = 0, denominator = 0;
-        for (std::size_t j = 0; j < grid.count; j += stride) {
-            const double w = 1.0 / (fdr.lhs_error[j] * fdr.lhs_error[j] +
-                                    kappa * kappa * fdr.rhs_error[j] * fdr.rhs_error[j]);
-            numerator += w * fdr.lhs[j] * fdr.rhs[j];
-            denominator += w * fdr.rhs[j] * fdr.rhs[j];
-        }
-        kappa = numerator / denominator;
-        kappa_error = 1.0 / std::sqrt(denominator);
-    }
-    return {{"t_fdr", kappa},
-            {"t_fdr_error", kappa_error},
+    const analysis::FdrScale scale =
+        analysis::fit_fdr_scale(fdr, grid.omega(0), s.omega_high, stride);
+    return {{"t_fdr", scale.ratio},
+            {"t_fdr_error", scale.error},
             {"band_chi_square", band.chi_square},
             {"band_points", band.points}};
 }

@@ -678,8 +678,12 @@ FigureOutput figure9(Campaign& campaign) {
 // the campaign's groups of stationary realizations (realization r in group r % groups, as the
 // stationary measurement groups them: its T_eff are per group). None when the stationary
 // records are shorter than the stretched step records (tiny test campaigns).
-std::optional<std::pair<std::vector<double>, std::vector<double>>>
-windowed_prediction(Campaign& campaign, SceneData& d, const analysis::FrequencyGrid& grid) {
+struct WindowedPrediction {
+    std::vector<double> value, error;
+    std::vector<std::vector<double>> replicates; // delete-one-group jackknife
+};
+std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneData& d,
+                                                      const analysis::FrequencyGrid& grid) {
     const double dt = d.scene.sample_interval, step = campaign.sizes().relative_step;
     const double window = campaign.sizes().integration * d.base.time_scale;
     const double record = static_cast<double>(d.runs["plus"].front().samples.size()) * dt;
@@ -728,16 +732,18 @@ windowed_prediction(Campaign& campaign, SceneData& d, const analysis::FrequencyG
         for (const auto& p : loo) error[j] += (p[j] - mean[j]) * (p[j] - mean[j]);
         error[j] = std::sqrt((G - 1.0) / G * error[j]);
     }
-    return std::pair{all, error};
+    return WindowedPrediction{all, error, loo};
 }
 
 // lhs = omega S / 2 T_eff and rhs = chi'' with the band statistic over [low, high] (omega_hat);
 // `matched`: the same statistic with the FDR's prediction through the response window as lhs
 // (none if the stationary records are too short for it).
+// `scale`: T_FDR / T_eff from the matched comparison over the same band (fdr.hpp).
 struct FdrPanel {
     json panel;
     analysis::ChiSquareSummary band;
     std::optional<analysis::ChiSquareSummary> matched;
+    std::optional<analysis::FdrScale> scale;
 };
 FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat,
                    double high_hat) {
@@ -757,16 +763,20 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                                            fdr.lhs, fdr.lhs_error),
                                     series("chi''", "points", fdr.angular_frequency, fdr.rhs,
                                            fdr.rhs_error)})),
-                 band, std::nullopt};
+                 band, std::nullopt, std::nullopt};
     const auto prediction = windowed_prediction(campaign, d, grid);
     if (!prediction) return out;
     analysis::FdrComparison matched = fdr;
-    std::tie(matched.lhs, matched.lhs_error) = *prediction;
+    matched.lhs = prediction->value;
+    matched.lhs_error = prediction->error;
     analysis::score_fdr(matched,
                         static_cast<double>(d.stationary.effective_temperature.size()) - 1.0,
                         static_cast<double>(m.response.realizations) - 1.0);
     out.matched =
         analysis::fdr_band_statistic(matched, low_hat / time_scale, high_hat / time_scale, stride);
+    out.scale =
+        analysis::fit_fdr_scale(matched, low_hat / time_scale, high_hat / time_scale, stride);
+    out.scale->error = analysis::fdr_scale_error(matched, *out.scale, prediction->replicates);
     out.panel["series"].push_back(series("FDR through the response window", "line",
                                          matched.angular_frequency, matched.lhs,
                                          matched.lhs_error));
@@ -783,6 +793,11 @@ FigureOutput figure10(Campaign& campaign) {
                     "r = 1: the FDR holds at every omega (omega_hat <= 8), chi'' against the FDR's "
                     "prediction through the response window",
                     *p.matched));
+    if (p.scale)
+        f.claims.push_back(z_claim(10,
+                                   "r = 1: the FDR's temperature is T_eff: T_FDR / T_eff over "
+                                   "omega_hat <= 8 (window-matched, fitted over the band)",
+                                   1.0, p.scale->ratio, p.scale->error));
     f.claims.push_back(p_claim(10,
                                "r = 1: as plotted, omega S / 2 T_eff (spectrum resolution) against "
                                "chi'' (response window): holds where the window resolves the peak",
@@ -813,10 +828,24 @@ FigureOutput figure11(Campaign& campaign) {
                                            label_r(r) +
                                            ", chi'' against the FDR through the response window",
                                        *p.matched));
+        const double t = d.stationary.kinetic.mean, te = d.stationary.temperature.mean;
+        if (p.scale) {
+            // The same fit read with the granular temperature T = K instead of T_eff: the FDR
+            // the paper rejects would need T_FDR / T = 1.
+            Claim c = z_claim(11,
+                              "the FDR's temperature is T_eff: T_FDR / T_eff near the peak "
+                              "(omega_hat in [1, 4], window-matched), " +
+                                  label_r(r),
+                              1.0, p.scale->ratio, p.scale->error);
+            char text[96];
+            std::snprintf(text, sizeof text, "; with T = K instead: T_FDR / T = %.3g +- %.2g",
+                          p.scale->ratio * te / t, p.scale->error * te / t);
+            c.criterion += text;
+            f.claims.push_back(c);
+        }
         f.claims.push_back(p_claim(
             11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
             p.band));
-        const double t = d.stationary.kinetic.mean, te = d.stationary.temperature.mean;
         r_list.push_back(r);
         ratio.push_back(te / t);
         ratio_error.push_back(

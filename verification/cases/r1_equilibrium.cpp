@@ -73,21 +73,10 @@ CaseResult r1_equilibrium(const CaseOptions& options) {
     const auto band_cold = analysis::fdr_band_statistic(fdr_cold, omega_low, omega_high, stride);
     const auto band_teff = analysis::fdr_band_statistic(fdr_teff, omega_low, omega_high, stride);
 
-    // The temperature that makes the FDR hold over the band: lhs(T0) = kappa rhs with
-    // T_FDR = kappa T0, by weighted least squares (weights 1/(s_lhs^2 + kappa^2 s_rhs^2), iterated)
-    // on the same strided bins as the chi^2.
-    double kappa = 1.0, kappa_error = 0.0;
-    for (int iteration = 0; iteration < 30; ++iteration) {
-        double numerator = 0, denominator = 0;
-        for (std::size_t j = 0; j < grid.count; j += stride) {
-            const double w = 1.0 / (fdr.lhs_error[j] * fdr.lhs_error[j] +
-                                    kappa * kappa * fdr.rhs_error[j] * fdr.rhs_error[j]);
-            numerator += w * fdr.lhs[j] * fdr.rhs[j];
-            denominator += w * fdr.rhs[j] * fdr.rhs[j];
-        }
-        kappa = numerator / denominator;
-        kappa_error = 1.0 / std::sqrt(denominator);
-    }
+    // The temperature that makes the FDR hold over the band, T_FDR = kappa T0, on the same
+    // strided bins as the chi^2.
+    const analysis::FdrScale fit = analysis::fit_fdr_scale(fdr, omega_low, omega_high, stride);
+    const double kappa = fit.ratio, kappa_error = fit.error;
 
     // Budget: T_eff, T_FDR and the band chi^2 share the case's false-failure rate.
     const double rate = case_false_failure_rate / 3;

@@ -3,8 +3,10 @@
 #include "spectrum.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace gfdr::analysis {
 
@@ -99,6 +101,104 @@ ChiSquareSummary fdr_band_statistic(const FdrComparison& fdr, double omega_low, 
         if (used) (*used)[j] = 1;
     }
     return chi_square_of_t_scores(z, dofs, 0);
+}
+
+namespace {
+
+// chi^2(kappa) = sum (l - kappa r)^2 / (s_l^2 + kappa^2 s_r^2) over the fit's bins.
+double scale_chi_square(const FdrComparison& fdr, const std::vector<std::size_t>& bins,
+                        const std::vector<double>& lhs, double kappa) {
+    double sum = 0.0;
+    for (const std::size_t j : bins) {
+        const double residual = lhs[j] - kappa * fdr.rhs[j];
+        sum += residual * residual /
+               (fdr.lhs_error[j] * fdr.lhs_error[j] +
+                kappa * kappa * fdr.rhs_error[j] * fdr.rhs_error[j]);
+    }
+    return sum;
+}
+
+// The kappa of least chi^2: the global minimum on a log grid over 1e-3..1e3, then golden-section
+// refinement between the grid's neighbours (chi^2 need not be convex far from the minimum).
+double minimize_scale(const FdrComparison& fdr, const std::vector<std::size_t>& bins,
+                      const std::vector<double>& lhs) {
+    constexpr int points = 2001;
+    constexpr double low = -3.0, high = 3.0; // log10 kappa
+    auto kappa_at = [&](int k) { return std::pow(10.0, low + (high - low) * k / (points - 1)); };
+    int best = 0;
+    double best_value = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < points; ++k) {
+        const double value = scale_chi_square(fdr, bins, lhs, kappa_at(k));
+        if (value < best_value) best_value = value, best = k;
+    }
+    double a = kappa_at(std::max(best - 1, 0)), b = kappa_at(std::min(best + 1, points - 1));
+    const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+    double c = b - ratio * (b - a), d = a + ratio * (b - a);
+    double fc = scale_chi_square(fdr, bins, lhs, c), fd = scale_chi_square(fdr, bins, lhs, d);
+    for (int round = 0; round < 100 && b - a > 1e-14 * b; ++round) {
+        if (fc < fd) {
+            b = d, d = c, fd = fc;
+            c = b - ratio * (b - a);
+            fc = scale_chi_square(fdr, bins, lhs, c);
+        } else {
+            a = c, c = d, fc = fd;
+            d = a + ratio * (b - a);
+            fd = scale_chi_square(fdr, bins, lhs, d);
+        }
+    }
+    return 0.5 * (a + b);
+}
+
+// The linearised variance of kappa, split into the left side's and the right side's parts:
+// with w_j = 1 / (s_l^2 + kappa^2 s_r^2) and D = sum w r^2, var = sum w^2 r^2 (s_l^2 +
+// kappa^2 s_r^2) / D^2 = 1 / D.
+std::pair<double, double> scale_variance_parts(const FdrComparison& fdr,
+                                               const std::vector<std::size_t>& bins, double kappa) {
+    double denominator = 0.0, lhs_part = 0.0, rhs_part = 0.0;
+    for (const std::size_t j : bins) {
+        const double sl2 = fdr.lhs_error[j] * fdr.lhs_error[j];
+        const double sr2 = kappa * kappa * fdr.rhs_error[j] * fdr.rhs_error[j];
+        const double w = 1.0 / (sl2 + sr2);
+        denominator += w * fdr.rhs[j] * fdr.rhs[j];
+        lhs_part += w * w * fdr.rhs[j] * fdr.rhs[j] * sl2;
+        rhs_part += w * w * fdr.rhs[j] * fdr.rhs[j] * sr2;
+    }
+    return {lhs_part / (denominator * denominator), rhs_part / (denominator * denominator)};
+}
+
+} // namespace
+
+FdrScale fit_fdr_scale(const FdrComparison& fdr, double omega_low, double omega_high,
+                       std::size_t stride) {
+    std::vector<int> used;
+    fdr_band_statistic(fdr, omega_low, omega_high, stride, &used);
+    FdrScale fit;
+    for (std::size_t j = 0; j < used.size(); ++j)
+        if (used[j]) fit.bins.push_back(j);
+    if (fit.bins.empty()) throw std::invalid_argument("fit_fdr_scale: no bin in the band");
+    fit.ratio = minimize_scale(fdr, fit.bins, fdr.lhs);
+    const auto [lhs_part, rhs_part] = scale_variance_parts(fdr, fit.bins, fit.ratio);
+    fit.error = std::sqrt(lhs_part + rhs_part);
+    fit.chi_square = scale_chi_square(fdr, fit.bins, fdr.lhs, fit.ratio);
+    return fit;
+}
+
+double fdr_scale_error(const FdrComparison& fdr, const FdrScale& fit,
+                       const std::vector<std::vector<double>>& lhs_replicates) {
+    const std::size_t groups = lhs_replicates.size();
+    if (groups < 2) throw std::invalid_argument("fdr_scale_error: needs >= 2 replicates");
+    std::vector<double> ratios;
+    for (const auto& lhs : lhs_replicates) {
+        if (lhs.size() != fdr.lhs.size())
+            throw std::invalid_argument("fdr_scale_error: a replicate of the wrong length");
+        ratios.push_back(minimize_scale(fdr, fit.bins, lhs));
+    }
+    double mean = 0.0, spread = 0.0;
+    for (const double r : ratios) mean += r / static_cast<double>(groups);
+    for (const double r : ratios) spread += (r - mean) * (r - mean);
+    const double lhs_variance =
+        static_cast<double>(groups - 1) / static_cast<double>(groups) * spread;
+    return std::sqrt(lhs_variance + scale_variance_parts(fdr, fit.bins, fit.ratio).second);
 }
 
 } // namespace gfdr::analysis

@@ -50,4 +50,27 @@ std::size_t band_stride(double bin_spacing, std::size_t spectrum_stride,
 ChiSquareSummary fdr_band_statistic(const FdrComparison& fdr, double omega_low, double omega_high,
                                     std::size_t stride, std::vector<int>* used = nullptr);
 
+// The temperature that makes the FDR hold over a band: lhs = κ rhs, κ minimising
+//   χ²(κ) = Σ (lhs − κ rhs)² / (σ_l² + κ² σ_r²)
+// over the bins fdr_band_statistic takes, so that for a left side computed with temperature T,
+// T_FDR = κ T. Errors in both variables: the plain weighted regression Σ w lhs rhs / Σ w rhs²
+// (weights iterated) is pulled towards 0 by the noise in rhs (by half on a noisy preview). A
+// single number over the band: a wrong temperature shifts every bin the same way, which the
+// band's χ² dilutes among noisy bins. `error` (linearised, 1/√(Σ w rhs²)) treats the bins'
+// errors as independent.
+struct FdrScale {
+    double ratio = 1.0, error = 0.0;
+    double chi_square = 0.0;       // at the minimum, over bins.size() - 1 dof
+    std::vector<std::size_t> bins; // the bins of the fit
+};
+FdrScale fit_fdr_scale(const FdrComparison& fdr, double omega_low, double omega_high,
+                       std::size_t stride);
+
+// The fit's error when the left side's errors are correlated across bins (one temperature and
+// one autocovariance behind every bin): the left side's part from its delete-one-group jackknife
+// replicates `lhs_replicates` (same bins as fdr.lhs; each refitted), the right side's from its
+// independent bins.
+double fdr_scale_error(const FdrComparison& fdr, const FdrScale& fit,
+                       const std::vector<std::vector<double>>& lhs_replicates);
+
 } // namespace gfdr::analysis

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 
 namespace gfdr::analysis {
 namespace {
@@ -118,6 +119,98 @@ TEST(Fdr, BandStatisticTakesEveryStrideThBinInsideTheBand) {
     EXPECT_EQ(used, (std::vector<int>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0}));
     EXPECT_EQ(band_stride(0.1, 2, 0.35), 4u);
     EXPECT_EQ(band_stride(0.1, 2, 0.1), 2u);
+}
+
+TEST(FdrScale, RecoversTheTemperatureAndRejectsAFivePercentWrongOne) {
+    // The fitted T_FDR / T_eff is 1 within its error with the measured T_eff, and a 5% wrong
+    // T_eff, which the band's chi^2 need not reject, moves it by ~5 errors.
+    const LangevinOscillator o{1.7, 0.5, 1.0, 0.5};
+    const SyntheticFdrData d = make_data(o, 900);
+    const FdrComparison fdr =
+        compare_fdr(d.spectrum, d.temperatures, d.response, d.grid, d.step_realizations);
+    const FdrScale fit = fit_fdr_scale(fdr, 0.5, 4.0, d.stride);
+    EXPECT_TRUE(test::z_within(fit.ratio, 1.0, fit.error, test::kZThreshold, "T_FDR / T_eff"));
+    EXPECT_LT(fit.error, 0.015); // fine enough for a 5% test
+    std::vector<double> hot = d.temperatures;
+    for (double& t : hot) t *= 1.05;
+    const FdrComparison wrong =
+        compare_fdr(d.spectrum, hot, d.response, d.grid, d.step_realizations);
+    const FdrScale off = fit_fdr_scale(wrong, 0.5, 4.0, d.stride);
+    EXPECT_FALSE(test::z_within(off.ratio, 1.0, off.error, test::kZThreshold, "T_eff x 1.05"));
+    const ChiSquareSummary band = fdr_band_statistic(wrong, 0.5, 4.0, d.stride);
+    std::printf("[ stats    ] T_FDR / T_eff = %.4f +- %.4f; with T_eff x 1.05: %.4f +- %.4f "
+                "(band chi2 %s)\n",
+                fit.ratio, fit.error, off.ratio, off.error, test::describe(band).c_str());
+}
+
+TEST(FdrScale, ExactRatioAndItsErrorsFromBothSides) {
+    FdrComparison f;
+    for (int i = 0; i < 6; ++i) {
+        f.angular_frequency.push_back(i);
+        f.rhs.push_back(1.0 + i);
+        f.rhs_error.push_back(0.1);
+        f.lhs.push_back(2.0 * (1.0 + i));
+        f.lhs_error.push_back(0.0);
+        f.z_score.push_back(0.0);
+        f.dof.push_back(10.0);
+    }
+    // Bins 1, 3, 5: sum of rhs^2 = 4 + 16 + 36; error = kappa sigma_r / sqrt(sum rhs^2).
+    const FdrScale fit = fit_fdr_scale(f, 1.0, 5.0, 2);
+    EXPECT_EQ(fit.bins, (std::vector<std::size_t>{1, 3, 5}));
+    EXPECT_TRUE(test::within(fit.ratio, 2.0, 1e-9, "ratio"));
+    EXPECT_TRUE(test::within(fit.error, 2.0 * 0.1 / std::sqrt(56.0), 1e-9, "error"));
+    // Replicates equal to lhs: only the right side's part remains, the same number.
+    const std::vector<std::vector<double>> same(4, f.lhs);
+    EXPECT_TRUE(test::within(fdr_scale_error(f, fit, same), fit.error, 1e-9, "rhs part"));
+    // Replicates scaled by 1 +- 0.01 (a common factor, correlated over the bins): jackknife
+    // variance (G-1)/G sum (k_g - mean)^2 = 3/4 * 4 * (0.02)^2 for G = 4.
+    std::vector<std::vector<double>> scaled;
+    for (const double factor : {1.01, 0.99, 1.01, 0.99}) {
+        scaled.push_back(f.lhs);
+        for (double& v : scaled.back()) v *= factor;
+    }
+    const double expected = std::sqrt(3.0 * 0.02 * 0.02 + fit.error * fit.error);
+    EXPECT_TRUE(test::within(fdr_scale_error(f, fit, scaled), expected, 1e-9, "both parts"));
+    EXPECT_THROW(fit_fdr_scale(f, 10.0, 20.0, 1), std::invalid_argument);
+    EXPECT_THROW(fdr_scale_error(f, fit, {f.lhs}), std::invalid_argument);
+    EXPECT_THROW(fdr_scale_error(f, fit, {f.lhs, {1.0}}), std::invalid_argument);
+}
+
+TEST(FdrScale, UnbiasedAndCalibratedWhenBothSidesAreNoisy) {
+    // 1000 bands of 16 bins, true lhs = rhs, noise 10% on lhs and 30% on rhs (a preview's
+    // chi'' near its peak): the fitted ratio's bias is below a quarter of its error (a
+    // regression of lhs on rhs is biased by about -1 error), and the spread of the fits matches
+    // their mean quoted error within 15%.
+    std::mt19937_64 generator(2026);
+    auto normal = [&] { // Box-Muller: the same numbers with any standard library
+        const double u = (static_cast<double>(generator() >> 11) + 0.5) * 0x1p-53;
+        const double v = static_cast<double>(generator() >> 11) * 0x1p-53;
+        return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
+    };
+    const int trials = 1000;
+    double sum = 0.0, sum2 = 0.0, quoted = 0.0;
+    for (int t = 0; t < trials; ++t) {
+        FdrComparison f;
+        for (int i = 0; i < 16; ++i) {
+            const double truth = 1.0 + 0.5 * i;
+            f.angular_frequency.push_back(i);
+            f.lhs_error.push_back(0.1 * truth);
+            f.rhs_error.push_back(0.3 * truth);
+            f.lhs.push_back(truth + f.lhs_error.back() * normal());
+            f.rhs.push_back(truth + f.rhs_error.back() * normal());
+            f.z_score.push_back(0.0);
+            f.dof.push_back(1e9);
+        }
+        const FdrScale fit = fit_fdr_scale(f, 0.0, 15.0, 1);
+        sum += fit.ratio;
+        sum2 += fit.ratio * fit.ratio;
+        quoted += fit.error / trials;
+    }
+    const double mean = sum / trials, spread = std::sqrt(sum2 / trials - mean * mean);
+    EXPECT_TRUE(test::within(mean, 1.0, 0.25 * quoted, "mean fitted ratio"));
+    EXPECT_TRUE(test::within(spread / quoted, 1.0, 0.15, "spread / quoted error"));
+    std::printf("[ stats    ] mean ratio %.4f, spread %.4f, mean quoted error %.4f\n", mean, spread,
+                quoted);
 }
 
 } // namespace
