@@ -723,14 +723,12 @@ std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneD
         return out;
     };
     const auto all = predict(groups);
-    std::vector<double> error(grid.count, 0.0), mean(grid.count, 0.0);
+    std::vector<double> error(grid.count, 0.0), bin(groups);
     std::vector<std::vector<double>> loo;
     for (std::size_t g = 0; g < groups; ++g) loo.push_back(predict(g));
-    const double G = static_cast<double>(groups);
     for (std::size_t j = 0; j < grid.count; ++j) {
-        for (const auto& p : loo) mean[j] += p[j] / G;
-        for (const auto& p : loo) error[j] += (p[j] - mean[j]) * (p[j] - mean[j]);
-        error[j] = std::sqrt((G - 1.0) / G * error[j]);
+        for (std::size_t g = 0; g < groups; ++g) bin[g] = loo[g][j];
+        error[j] = std::sqrt(analysis::jackknife_variance(bin));
     }
     return WindowedPrediction{all, error, loo};
 }

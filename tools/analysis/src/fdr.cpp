@@ -45,16 +45,12 @@ FdrComparison compare_fdr(const SpectrumEstimate& spectrum, std::span<const doub
         out.lhs[j] = omega * (power_sum / r) / (2.0 * out.effective_temperature);
         // Jackknife: the ratio of means with realization i left out.
         std::vector<double> leave_one_out(realizations);
-        double mean_loo = 0.0;
         for (std::size_t i = 0; i < realizations; ++i) {
             const double s = (power_sum - spectrum.per_realization[i][k]) / (r - 1.0);
             const double t = (temperature_sum - temperatures[i]) / (r - 1.0);
             leave_one_out[i] = omega * s / (2.0 * t);
-            mean_loo += leave_one_out[i] / r;
         }
-        double spread = 0.0;
-        for (double v : leave_one_out) spread += (v - mean_loo) * (v - mean_loo);
-        out.lhs_error[j] = std::sqrt((r - 1.0) / r * spread);
+        out.lhs_error[j] = std::sqrt(jackknife_variance(leave_one_out));
     }
     score_fdr(out, r - 1.0, static_cast<double>(step_realizations) - 1.0);
     return out;
@@ -179,7 +175,6 @@ FdrScale fit_fdr_scale(const FdrComparison& fdr, double omega_low, double omega_
     fit.ratio = minimize_scale(fdr, fit.bins, fdr.lhs);
     const auto [lhs_part, rhs_part] = scale_variance_parts(fdr, fit.bins, fit.ratio);
     fit.error = std::sqrt(lhs_part + rhs_part);
-    fit.chi_square = scale_chi_square(fdr, fit.bins, fdr.lhs, fit.ratio);
     return fit;
 }
 
@@ -193,12 +188,8 @@ double fdr_scale_error(const FdrComparison& fdr, const FdrScale& fit,
             throw std::invalid_argument("fdr_scale_error: a replicate of the wrong length");
         ratios.push_back(minimize_scale(fdr, fit.bins, lhs));
     }
-    double mean = 0.0, spread = 0.0;
-    for (const double r : ratios) mean += r / static_cast<double>(groups);
-    for (const double r : ratios) spread += (r - mean) * (r - mean);
-    const double lhs_variance =
-        static_cast<double>(groups - 1) / static_cast<double>(groups) * spread;
-    return std::sqrt(lhs_variance + scale_variance_parts(fdr, fit.bins, fit.ratio).second);
+    return std::sqrt(jackknife_variance(ratios) +
+                     scale_variance_parts(fdr, fit.bins, fit.ratio).second);
 }
 
 } // namespace gfdr::analysis

@@ -60,7 +60,6 @@ ChiSquareSummary fdr_band_statistic(const FdrComparison& fdr, double omega_low, 
 // errors as independent.
 struct FdrScale {
     double ratio = 1.0, error = 0.0;
-    double chi_square = 0.0;       // at the minimum, over bins.size() - 1 dof
     std::vector<std::size_t> bins; // the bins of the fit
 };
 FdrScale fit_fdr_scale(const FdrComparison& fdr, double omega_low, double omega_high,

@@ -23,6 +23,17 @@ MeanAndError mean_and_standard_error(std::span<const double> values) {
     return {mean, std::sqrt(sum_sq / (n - 1.0) / n), values.size()};
 }
 
+double jackknife_variance(std::span<const double> replicates) {
+    if (replicates.size() < 2)
+        throw std::invalid_argument("jackknife_variance: need at least 2 replicates, got " +
+                                    std::to_string(replicates.size()));
+    const double groups = static_cast<double>(replicates.size());
+    double mean = 0.0, spread = 0.0;
+    for (const double x : replicates) mean += x / groups;
+    for (const double x : replicates) spread += (x - mean) * (x - mean);
+    return (groups - 1.0) / groups * spread;
+}
+
 std::vector<double> covariance_of_mean(const std::vector<std::vector<double>>& samples) {
     if (samples.size() < 2)
         throw std::invalid_argument("covariance_of_mean: need at least 2 samples");

@@ -21,6 +21,10 @@ struct MeanAndError {
 // Needs ≥ 2 values (throws std::invalid_argument otherwise).
 MeanAndError mean_and_standard_error(std::span<const double> values);
 
+// Variance of an estimate from its G delete-one-group jackknife replicates x_g:
+// (G − 1)/G · Σ (x_g − x̄)². Needs ≥ 2 replicates (throws std::invalid_argument otherwise).
+double jackknife_variance(std::span<const double> replicates);
+
 // Covariance matrix (row-major d×d) of the mean of R samples of a d-vector: sample covariance
 // / R. samples[r] is the r-th realization's vector (all of length d, R ≥ 2).
 std::vector<double> covariance_of_mean(const std::vector<std::vector<double>>& samples);

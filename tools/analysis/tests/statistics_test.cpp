@@ -24,6 +24,20 @@ TEST(Statistics, MeanAndStandardError) {
     EXPECT_THROW(mean_and_standard_error(std::vector<double>{1.0}), std::invalid_argument);
 }
 
+// For the mean the jackknife is exact: the delete-one means (n x̄ − x_i)/(n − 1) spread so that
+// (n − 1)/n Σ (x̄_(i) − x̄)² = s²/n, the squared standard error.
+TEST(Statistics, JackknifeOfTheMeanIsItsStandardError) {
+    const std::vector<double> v{1.0, 2.0, 4.0, 8.0, 16.0};
+    double sum = 0.0;
+    for (const double x : v) sum += x;
+    std::vector<double> delete_one;
+    for (const double x : v) delete_one.push_back((sum - x) / (v.size() - 1.0));
+    const double standard_error = mean_and_standard_error(v).standard_error;
+    EXPECT_TRUE(within(std::sqrt(jackknife_variance(delete_one)), standard_error, 1e-14,
+                       "jackknife of the mean"));
+    EXPECT_THROW(jackknife_variance(std::vector<double>{1.0}), std::invalid_argument);
+}
+
 TEST(Statistics, KnownErrorsReduceToPlainChiSquare) {
     const std::vector<double> z{1.0, -2.0, 0.5, 1.5};
     const std::vector<double> dofs(4, std::numeric_limits<double>::infinity());
