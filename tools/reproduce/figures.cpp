@@ -47,6 +47,7 @@ struct SceneData {
     verify::StationaryMeasurement stationary;
     double c = 0.0;        // thermal velocity
     MeanError com_kinetic; // K_COMz = T_eff / 2
+    bool ensembles_loaded = false;
 };
 
 class Campaign {
@@ -59,7 +60,9 @@ class Campaign {
     const ScaleSizes& sizes() const { return sizes_; }
     const CampaignOptions& options() const { return options_; }
 
-    SceneData& scene(double r, double g) {
+    // The scene's master trajectory only (base state and rungs): what Figs. 2-4 need, so that
+    // they reduce while a later figure's realizations of the same scene are still running.
+    SceneData& master(double r, double g) {
         const std::string name = scene_name(r, g);
         auto it = data_.find(name);
         if (it != data_.end()) return it->second;
@@ -68,15 +71,6 @@ class Campaign {
         d.base = read_base_state(options_.out, name);
         d.scene =
             realization_scene(d.needs, sizes_, options_.seed, "stationary", d.base.time_scale);
-        auto load = [&](const std::string& kind, int count) {
-            auto& list = d.runs[kind];
-            for (int i = 0; i < count; ++i) {
-                auto run = read_realization(realization_path(options_.out, name, kind, i));
-                if (!run)
-                    throw ConfigError(realization_path(options_.out, name, kind, i) + ": missing");
-                list.push_back(std::move(*run));
-            }
-        };
         auto& rungs = d.runs["rung"];
         for (int j = 1; j < sizes_.groups; ++j) {
             auto rung = read_realization(realization_path(options_.out, name, "rung", j));
@@ -100,6 +94,23 @@ class Campaign {
         d.block_kinetic = verify::mean_error(k);
         d.block_com_kinetic = verify::mean_error(kc);
         d.block_height = verify::mean_error(z);
+        return data_.emplace(name, std::move(d)).first->second;
+    }
+    // The master and every realization the campaign's figures need of this scene.
+    SceneData& scene(double r, double g) {
+        SceneData& d = master(r, g);
+        if (d.ensembles_loaded) return d;
+        const std::string name = scene_name(r, g);
+        auto load = [&](const std::string& kind, int count) {
+            auto& list = d.runs[kind];
+            list.clear(); // a load that threw part-way (report-only) starts afresh
+            for (int i = 0; i < count; ++i) {
+                auto run = read_realization(realization_path(options_.out, name, kind, i));
+                if (!run)
+                    throw ConfigError(realization_path(options_.out, name, kind, i) + ": missing");
+                list.push_back(std::move(*run));
+            }
+        };
         for (const auto& [kind, count] : realization_counts(d.needs)) load(kind, count);
         if (d.needs.stationary > 0) {
             d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"],
@@ -108,7 +119,8 @@ class Campaign {
             d.com_kinetic = {0.5 * d.stationary.temperature.mean,
                              0.5 * d.stationary.temperature.error};
         }
-        return data_.emplace(name, std::move(d)).first->second;
+        d.ensembles_loaded = true;
+        return d;
     }
     // The scene, or nullptr if a report-only reduction finds its ensembles incomplete.
     SceneData* scene_if_complete(double r, double g) {
@@ -249,7 +261,7 @@ FigureOutput figure1(Campaign& campaign) {
     FigureOutput f{1, {}, {}};
     json panels = json::array();
     for (double r : {0.999, 0.992}) {
-        SceneData& d = campaign.scene(r, 1e-3);
+        SceneData& d = campaign.master(r, 1e-3);
         const Realization& last = d.runs["rung"].back();
         // The engine keeps x unwrapped between cell crossings: fold it into the periodic strip.
         std::vector<double> x;
@@ -260,7 +272,7 @@ FigureOutput figure1(Campaign& campaign) {
     }
     json profiles = json::array();
     for (double r : {0.999, 0.992}) {
-        SceneData& d = campaign.scene(r, 1e-3);
+        SceneData& d = campaign.master(r, 1e-3);
         std::vector<double> z, phi;
         const auto& runs = d.runs["rung"];
         for (std::size_t b = 0; b < runs.front().profile.size(); ++b) {
@@ -296,7 +308,7 @@ FigureOutput figure2(Campaign& campaign) {
     FigureOutput f{2, {}, {}};
     std::vector<double> lambda, k, ke, kc, kce;
     for (double r : paper_restitutions()) {
-        SceneData& d = campaign.scene(r, 1e-3);
+        SceneData& d = campaign.master(r, 1e-3);
         lambda.push_back(lambda_of(r, campaign.monolayers()));
         k.push_back(d.block_kinetic.mean);
         ke.push_back(d.block_kinetic.error);
@@ -381,7 +393,7 @@ FigureOutput figure3(Campaign& campaign) {
     FigureOutput f{3, {}, {}};
     std::vector<double> k, z, ze, kfit, zfit, zfit_err;
     for (double r : fdr_restitutions()) {
-        SceneData& d = campaign.scene(r, 1e-3);
+        SceneData& d = campaign.master(r, 1e-3);
         k.push_back(d.block_kinetic.mean);
         z.push_back(d.block_height.mean);
         ze.push_back(std::hypot(d.block_height.error, d.block_kinetic.error / 1e-3));
@@ -417,7 +429,7 @@ FigureOutput figure4(Campaign& campaign) {
     FigureOutput f{4, {}, {}};
     std::vector<double> g, k, ke, log_g, log_k, log_e;
     for (double gravity : fig4_gravities()) {
-        SceneData& d = campaign.scene(fig4_restitution, gravity);
+        SceneData& d = campaign.master(fig4_restitution, gravity);
         g.push_back(gravity);
         k.push_back(d.block_kinetic.mean);
         ke.push_back(d.block_kinetic.error);
