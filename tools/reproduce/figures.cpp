@@ -686,7 +686,8 @@ FigureOutput figure9(Campaign& campaign) {
 
 // The chi'' the FDR predicts for the response estimator (windowed_fdr.hpp): from the stationary
 // records' autocovariance, through the windows of the +dg and -dg estimates (lambda = 1 +- dg/g
-// stretches each in the unperturbed time) and averaged as their estimates are. Jackknife over
+// stretches each in the unperturbed time) and averaged as their estimates are (`signs`: +1 and
+// -1; one sign alone for that sign's estimate). Jackknife over
 // the campaign's groups of stationary realizations (realization r in group r % groups, as the
 // stationary measurement groups them: its T_eff are per group). None when the stationary
 // records are shorter than the stretched step records (tiny test campaigns).
@@ -695,7 +696,8 @@ struct WindowedPrediction {
     std::vector<std::vector<double>> replicates; // delete-one-group jackknife
 };
 std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneData& d,
-                                                      const analysis::FrequencyGrid& grid) {
+                                                      const analysis::FrequencyGrid& grid,
+                                                      std::vector<double> signs = {1.0, -1.0}) {
     const double dt = d.scene.sample_interval, step = campaign.sizes().relative_step;
     const double window = campaign.sizes().integration * d.base.time_scale;
     const double record = static_cast<double>(d.runs["plus"].front().samples.size()) * dt;
@@ -727,10 +729,12 @@ std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneD
         }
         for (double& v : c) v /= n;
         std::vector<double> out(grid.count, 0.0);
-        for (const double lambda : {1.0 + step, 1.0 - step}) {
+        const double weight = 1.0 / static_cast<double>(signs.size());
+        for (const double sign : signs) {
+            const double lambda = 1.0 + sign * step;
             const auto p = analysis::windowed_fdr_prediction(c, dt, t / n, lambda * window,
                                                              lambda * tail, grid);
-            for (std::size_t j = 0; j < grid.count; ++j) out[j] += 0.5 * p[j];
+            for (std::size_t j = 0; j < grid.count; ++j) out[j] += weight * p[j];
         }
         return out;
     };
@@ -748,13 +752,49 @@ std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneD
 // lhs = omega S / 2 T_eff and rhs = chi'' with the band statistic over [low, high] (omega_hat);
 // `matched`: the same statistic with the FDR's prediction through the response window as lhs
 // (none if the stationary records are too short for it).
-// `scale`: T_FDR / T_eff from the matched comparison over the same band (fdr.hpp).
+// `scale`: T_FDR / T_eff from the matched comparison over the same band (fdr.hpp); `per_sign`:
+// the same from the +dg and the -dg estimate alone, each against the prediction for its own
+// window: their spread shows what the +-dg average leaves of the scaling relation's remainder.
 struct FdrPanel {
     json panel;
     analysis::ChiSquareSummary band;
     std::optional<analysis::ChiSquareSummary> matched;
     std::optional<analysis::FdrScale> scale;
+    std::vector<analysis::FdrScale> per_sign; // +dg, -dg
 };
+
+// `fdr` with the window-matched prediction as its left side and `response` (chi'' on the same
+// grid) as its right side, scored.
+analysis::FdrComparison matched_comparison(const analysis::FdrComparison& fdr,
+                                           const analysis::FrequencyResponse& response,
+                                           const WindowedPrediction& prediction, double lhs_dof,
+                                           double rhs_dof) {
+    analysis::FdrComparison matched = fdr;
+    matched.lhs = prediction.value;
+    matched.lhs_error = prediction.error;
+    matched.rhs = response.imag_part;
+    matched.rhs_error = response.imag_error;
+    analysis::score_fdr(matched, lhs_dof, rhs_dof);
+    return matched;
+}
+
+// T_FDR / T_eff over [low, high] (omega) with the jackknife error of the prediction.
+analysis::FdrScale matched_scale(const analysis::FdrComparison& matched,
+                                 const WindowedPrediction& prediction, double low, double high,
+                                 std::size_t stride) {
+    analysis::FdrScale scale = analysis::fit_fdr_scale(matched, low, high, stride);
+    scale.error = analysis::fdr_scale_error(matched, scale, prediction.replicates);
+    return scale;
+}
+
+// "; per sign: +dg a +- e, -dg b +- e" for a claim's criterion.
+std::string per_sign_text(const std::vector<analysis::FdrScale>& per_sign) {
+    if (per_sign.size() != 2) return "";
+    char text[96];
+    std::snprintf(text, sizeof text, "; per sign: +dg %.3f +- %.3f, -dg %.3f +- %.3f",
+                  per_sign[0].ratio, per_sign[0].error, per_sign[1].ratio, per_sign[1].error);
+    return text;
+}
 FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat,
                    double high_hat) {
     const auto m = response_of(campaign, d);
@@ -773,20 +813,24 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                                            fdr.lhs, fdr.lhs_error),
                                     series("chi''", "points", fdr.angular_frequency, fdr.rhs,
                                            fdr.rhs_error)})),
-                 band, std::nullopt, std::nullopt};
+                 band,
+                 std::nullopt,
+                 std::nullopt,
+                 {}};
     const auto prediction = windowed_prediction(campaign, d, grid);
     if (!prediction) return out;
-    analysis::FdrComparison matched = fdr;
-    matched.lhs = prediction->value;
-    matched.lhs_error = prediction->error;
-    analysis::score_fdr(matched,
-                        static_cast<double>(d.stationary.effective_temperature.size()) - 1.0,
-                        static_cast<double>(m.response.realizations) - 1.0);
-    out.matched =
-        analysis::fdr_band_statistic(matched, low_hat / time_scale, high_hat / time_scale, stride);
-    out.scale =
-        analysis::fit_fdr_scale(matched, low_hat / time_scale, high_hat / time_scale, stride);
-    out.scale->error = analysis::fdr_scale_error(matched, *out.scale, prediction->replicates);
+    const double low = low_hat / time_scale, high = high_hat / time_scale;
+    const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
+    const double rhs_dof = static_cast<double>(m.response.realizations) - 1.0;
+    const auto matched = matched_comparison(fdr, m.response, *prediction, lhs_dof, rhs_dof);
+    out.matched = analysis::fdr_band_statistic(matched, low, high, stride);
+    out.scale = matched_scale(matched, *prediction, low, high, stride);
+    for (const double sign : {1.0, -1.0}) {
+        const auto own = windowed_prediction(campaign, d, grid, {sign});
+        const auto& response = sign > 0.0 ? m.plus : m.minus;
+        out.per_sign.push_back(matched_scale(
+            matched_comparison(fdr, response, *own, lhs_dof, rhs_dof), *own, low, high, stride));
+    }
     out.panel["series"].push_back(series("FDR through the response window", "line",
                                          matched.angular_frequency, matched.lhs,
                                          matched.lhs_error));
@@ -803,11 +847,14 @@ FigureOutput figure10(Campaign& campaign) {
                     "r = 1: the FDR holds at every omega (omega_hat <= 8), chi'' against the FDR's "
                     "prediction through the response window",
                     *p.matched));
-    if (p.scale)
-        f.claims.push_back(z_claim(10,
-                                   "r = 1: the FDR's temperature is T_eff: T_FDR / T_eff over "
-                                   "omega_hat <= 8 (window-matched, fitted over the band)",
-                                   1.0, p.scale->ratio, p.scale->error));
+    if (p.scale) {
+        Claim c = z_claim(10,
+                          "r = 1: the FDR's temperature is T_eff: T_FDR / T_eff over "
+                          "omega_hat <= 8 (window-matched, fitted over the band)",
+                          1.0, p.scale->ratio, p.scale->error);
+        c.criterion += per_sign_text(p.per_sign);
+        f.claims.push_back(c);
+    }
     f.claims.push_back(p_claim(10,
                                "r = 1: as plotted, omega S / 2 T_eff (spectrum resolution) against "
                                "chi'' (response window): holds where the window resolves the peak",
@@ -850,7 +897,7 @@ FigureOutput figure11(Campaign& campaign) {
             char text[96];
             std::snprintf(text, sizeof text, "; with T = K instead: T_FDR / T = %.3g +- %.2g",
                           p.scale->ratio * te / t, p.scale->error * te / t);
-            c.criterion += text;
+            c.criterion += text + per_sign_text(p.per_sign);
             f.claims.push_back(c);
         }
         f.claims.push_back(p_claim(
