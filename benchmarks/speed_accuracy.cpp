@@ -10,12 +10,15 @@
 #include "column_scenes.hpp"
 #include "fdr.hpp"
 #include "fdr_measurement.hpp"
+#include "run_info.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -149,9 +152,13 @@ nlohmann::json sweep(const char* name, double restitution, bool smoke, bool resp
                                                        grid, best.height.mean, &reference_cpu);
 
     nlohmann::json out;
-    out["scene"] = {{"particles", s.scene.particles}, {"width", s.scene.width},
-                    {"gravity", s.scene.gravity},     {"restitution", s.scene.restitution},
-                    {"segment_length", s.segment},    {"decorrelation_time", s.decorrelation}};
+    out["scene"] = {{"particles", s.scene.particles},
+                    {"width", s.scene.width},
+                    {"gravity", s.scene.gravity},
+                    {"restitution", s.scene.restitution},
+                    {"seed", s.scene.seed},
+                    {"segment_length", s.segment},
+                    {"decorrelation_time", s.decorrelation}};
     for (const auto& [size, run] : runs) {
         nlohmann::json point = stationary_point(run, size.first, size.second, s.segment);
         point["fdr"] = fdr_fit(s, run.stationary, reference, grid);
@@ -229,16 +236,29 @@ int main(int argc, char** argv) {
         }
     }
     const double start = cpu_seconds();
+    const auto wall_start = std::chrono::steady_clock::now();
     nlohmann::json result;
+    result["version"] = version_string();
+    result["compiler"] = compiler_string();
+    result["flags"] = compile_flags();
+    result["smoke"] = smoke;
     result["r1_equilibrium"] = sweep("r1_equilibrium", 1.0, smoke, true);
     result["r0.99"] = sweep("r0.99", 0.99, smoke, false);
     result["total_cpu_seconds"] = cpu_seconds() - start;
-    std::ofstream file(out_path);
-    file << result.dump(1) << "\n";
-    if (!file) {
-        std::fprintf(stderr, "cannot write %s\n", out_path.c_str());
-        return 2;
+    result["wall_seconds"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    // Written aside and renamed: an interrupted or failed write leaves no half file.
+    const std::string partial = out_path + ".partial";
+    {
+        std::ofstream file(partial);
+        file << result.dump(1) << "\n";
+        if (!file) {
+            std::fprintf(stderr, "cannot write %s\n", partial.c_str());
+            std::filesystem::remove(partial);
+            return 2;
+        }
     }
+    std::filesystem::rename(partial, out_path);
     std::fprintf(stderr, "wrote %s (%.0f CPU s)\n", out_path.c_str(), cpu_seconds() - start);
     return 0;
 }
