@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace {
@@ -249,16 +250,21 @@ int main(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     // Written aside and renamed: an interrupted or failed write leaves no half file.
     const std::string partial = out_path + ".partial";
-    {
-        std::ofstream file(partial);
-        file << result.dump(1) << "\n";
-        if (!file) {
-            std::fprintf(stderr, "cannot write %s\n", partial.c_str());
-            std::filesystem::remove(partial);
-            return 2;
-        }
+    std::ofstream file(partial);
+    file << result.dump(1) << "\n";
+    file.close(); // flushes: a failure of the last write shows in the state checked below
+    std::error_code error;
+    if (file.fail()) {
+        std::fprintf(stderr, "cannot write %s\n", partial.c_str());
+        std::filesystem::remove(partial, error);
+        return 2;
     }
-    std::filesystem::rename(partial, out_path);
+    std::filesystem::rename(partial, out_path, error);
+    if (error) {
+        std::fprintf(stderr, "cannot write %s: %s\n", out_path.c_str(), error.message().c_str());
+        std::filesystem::remove(partial, error);
+        return 2;
+    }
     std::fprintf(stderr, "wrote %s (%.0f CPU s)\n", out_path.c_str(), cpu_seconds() - start);
     return 0;
 }

@@ -7,6 +7,7 @@
 #include "langevin_fit.hpp"
 #include "realization_file.hpp"
 #include "scaling.hpp"
+#include "statistics.hpp"
 #include "velocity_distribution.hpp"
 #include "windowed_fdr.hpp"
 
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <tuple>
 
 namespace gfdr::reproduce {
@@ -729,6 +731,7 @@ std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneD
         }
         for (double& v : c) v /= n;
         std::vector<double> out(grid.count, 0.0);
+        if (signs.empty()) throw std::invalid_argument("windowed_prediction: no sign");
         const double weight = 1.0 / static_cast<double>(signs.size());
         for (const double sign : signs) {
             const double lambda = 1.0 + sign * step;
@@ -825,12 +828,21 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
     const auto matched = matched_comparison(fdr, m.response, *prediction, lhs_dof, rhs_dof);
     out.matched = analysis::fdr_band_statistic(matched, low, high, stride);
     out.scale = matched_scale(matched, *prediction, low, high, stride);
+    json t_fdr{{"ratio", out.scale->ratio}, {"error", out.scale->error}};
     for (const double sign : {1.0, -1.0}) {
         const auto own = windowed_prediction(campaign, d, grid, {sign});
+        if (!own) break;
         const auto& response = sign > 0.0 ? m.plus : m.minus;
-        out.per_sign.push_back(matched_scale(
-            matched_comparison(fdr, response, *own, lhs_dof, rhs_dof), *own, low, high, stride));
+        const double own_rhs_dof = static_cast<double>(response.realizations) - 1.0;
+        out.per_sign.push_back(
+            matched_scale(matched_comparison(fdr, response, *own, lhs_dof, own_rhs_dof), *own, low,
+                          high, stride));
+        t_fdr[sign > 0.0 ? "plus" : "minus"] = {{"ratio", out.per_sign.back().ratio},
+                                                {"error", out.per_sign.back().error}};
     }
+    // T_FDR / T_eff over [low_hat, high_hat], from the +-dg average and from each sign alone.
+    out.panel["t_fdr_over_t_eff"] = t_fdr;
+    out.panel["t_fdr_band"] = {low_hat, high_hat};
     out.panel["series"].push_back(series("FDR through the response window", "line",
                                          matched.angular_frequency, matched.lhs,
                                          matched.lhs_error));
