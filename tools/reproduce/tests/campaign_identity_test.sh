@@ -40,6 +40,18 @@ status=0
   { echo "report-only ran a realization" >&2; exit 1; }
 echo "report-only: interim reduction as expected"
 
+# Figs. 1-4 read only a scene's master trajectory: with one of Fig. 8's realizations of the
+# shared r = 0.992 scene gone, a report-only reduction still writes Fig. 1 as the run did and
+# names Fig. 8 as incomplete.
+"$reproduce" --scale tiny --figure 1 --figure 8 --no-plots --quiet --threads 2 --out "$work/masters"
+cp -r "$work/masters" "$work/masters_interim"
+rm "$work/masters_interim/scenes/r0.992_g0.001/small_plus_0.bin"
+"$reproduce" --scale tiny --figure 1 --figure 8 --no-plots --quiet --report-only --out "$work/masters_interim"
+cmp "$work/masters/figures/fig1.json" "$work/masters_interim/figures/fig1.json"
+grep -q "not reduced, ensembles incomplete: figure(s) 8" "$work/masters_interim/figures/REPORT.md" ||
+  { echo "the interim report does not name figure 8 as incomplete" >&2; exit 1; }
+echo "report-only: master-only figures reduce beside an incomplete ensemble of the same scene"
+
 if [ -n "$mpirun" ]; then
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
     "$mpirun" -np 2 --oversubscribe "$reproduce" "${args[@]}" --threads 1 --out "$work/mpi"
