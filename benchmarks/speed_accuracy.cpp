@@ -7,7 +7,9 @@
 // the error of the linear-response estimate against dg/g at equal cost (same realizations).
 //   speed_accuracy [--smoke] --out speed_accuracy.json
 // --smoke: tiny sizes, seconds (the CTest run); the figures then mean nothing.
+#include "atomic_file.hpp"
 #include "column_scenes.hpp"
+#include "errors.hpp"
 #include "fdr.hpp"
 #include "fdr_measurement.hpp"
 #include "run_info.hpp"
@@ -18,10 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
-#include <fstream>
 #include <string>
-#include <system_error>
 #include <vector>
 
 namespace {
@@ -72,7 +71,7 @@ nlohmann::json fdr_fit(const Setup& s, const StationaryMeasurement& stationary,
                        const ResponseMeasurement& response, const analysis::FrequencyGrid& grid) {
     const std::vector<double> t0(stationary.effective_temperature.size(), 1.0);
     const auto fdr = analysis::compare_fdr(stationary.spectrum, t0, response.response, grid,
-                                           response.response.realizations);
+                                           response.response_error_dof);
     const double response_resolution = 2.0 * M_PI / (1.1 * s.integration_time);
     const std::size_t stride = analysis::band_stride(
         grid.spacing, analysis::independent_bin_stride(stationary.spectrum.window),
@@ -248,21 +247,10 @@ int main(int argc, char** argv) {
     result["total_cpu_seconds"] = cpu_seconds() - start;
     result["wall_seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    // Written aside and renamed: an interrupted or failed write leaves no half file.
-    const std::string partial = out_path + ".partial";
-    std::ofstream file(partial);
-    file << result.dump(1) << "\n";
-    file.close(); // flushes: a failure of the last write shows in the state checked below
-    std::error_code error;
-    if (file.fail()) {
-        std::fprintf(stderr, "cannot write %s\n", partial.c_str());
-        std::filesystem::remove(partial, error);
-        return 2;
-    }
-    std::filesystem::rename(partial, out_path, error);
-    if (error) {
-        std::fprintf(stderr, "cannot write %s: %s\n", out_path.c_str(), error.message().c_str());
-        std::filesystem::remove(partial, error);
+    try {
+        gfdr::write_file_atomically(out_path, result.dump(1) + "\n");
+    } catch (const gfdr::ConfigError& error) {
+        std::fprintf(stderr, "speed_accuracy: %s\n", error.what());
         return 2;
     }
     std::fprintf(stderr, "wrote %s (%.0f CPU s)\n", out_path.c_str(), cpu_seconds() - start);

@@ -9,6 +9,7 @@ add_custom_target(gfdr_version
   COMMENT "git describe")
 
 add_library(gfdr_engine STATIC
+  atomic_file.cpp
   checkpoint.cpp
   engine.cpp
   initial_state.cpp

@@ -1,5 +1,6 @@
 #include "simulation.hpp"
 
+#include "atomic_file.hpp"
 #include "errors.hpp"
 #include "run_info.hpp"
 
@@ -143,13 +144,6 @@ std::string summary_text(const Scene& scene, const RunResult& run) {
     return j.dump(2) + "\n";
 }
 
-void write_file(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) throw ConfigError(path.string() + ": cannot write (disk full or not writable?)");
-}
-
 } // namespace
 
 Engine branch_engine(const Scene& scene, const EngineState& s) {
@@ -244,34 +238,13 @@ RunResult run_simulation(Engine& engine, std::uint64_t first_sample, bool quiet,
 }
 
 void write_run_directory(const std::string& directory, const Scene& scene, const RunResult& run) {
-    namespace fs = std::filesystem;
-    const fs::path dir(directory);
-    std::error_code error;
-    fs::create_directories(dir, error);
-    if (error || !fs::is_directory(dir))
-        throw ConfigError(directory + ": cannot create the output folder (" + error.message() +
-                          ")");
-    const std::pair<const char*, std::string> files[] = {
-        {"timeseries.tsv", timeseries_text(scene, run)},
-        {"profile.tsv", profile_text(scene, run)},
-        {"checkpoint.bin", serialize_checkpoint(run.final_checkpoint)},
-        {"summary.json", summary_text(scene, run)},
-    };
-    try {
-        for (const auto& [name, text] : files)
-            write_file(dir / (std::string(".") + name + ".tmp"), text);
-    } catch (const ConfigError&) {
-        // Nothing half-written stays behind (a full disk, a vanished folder).
-        for (const auto& [name, text] : files)
-            fs::remove(dir / (std::string(".") + name + ".tmp"), error);
-        throw;
-    }
-    for (const auto& [name, text] : files) {
-        fs::rename(dir / (std::string(".") + name + ".tmp"), dir / name, error);
-        if (error)
-            throw ConfigError((dir / name).string() + ": cannot rename into place (" +
-                              error.message() + ")");
-    }
+    write_files_atomically(directory,
+                           {
+                               {"timeseries.tsv", timeseries_text(scene, run)},
+                               {"profile.tsv", profile_text(scene, run)},
+                               {"checkpoint.bin", serialize_checkpoint(run.final_checkpoint)},
+                               {"summary.json", summary_text(scene, run)},
+                           });
 }
 
 } // namespace gfdr

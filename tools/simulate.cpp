@@ -3,14 +3,12 @@
 // simulate ... --checkpoint-every S: an in-progress checkpoint in DIR every S wall seconds;
 // simulate --resume DIR: continue a run killed after one (the outputs equal an uninterrupted run).
 // Exit codes: 0 ok, 2 bad usage or input, 3 internal or simulation error.
+#include "atomic_file.hpp"
 #include "checkpoint.hpp"
 #include "errors.hpp"
 #include "simulation.hpp"
 
 #include <CLI/CLI.hpp>
-
-#include <filesystem>
-#include <fstream>
 
 #include <csignal>
 #include <cstdio>
@@ -73,25 +71,9 @@ int main(int argc, char** argv) {
         control.stop = &stop_signal;
         control.checkpoint_every = checkpoint_every;
         control.save = [&](const gfdr::Checkpoint& checkpoint) {
-            // Written to a temporary name and renamed: a kill never leaves half a checkpoint.
-            std::error_code error;
-            std::filesystem::create_directories(out_dir, error);
-            if (error)
-                throw gfdr::ConfigError(out_dir + ": cannot create the output folder (" +
-                                        error.message() + ")");
-            const std::filesystem::path path = std::filesystem::path(out_dir) / "checkpoint.bin";
-            const std::filesystem::path temporary = path.string() + ".tmp";
-            const std::string bytes = gfdr::serialize_checkpoint(checkpoint);
-            {
-                std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-                out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-                if (!out)
-                    throw gfdr::ConfigError(temporary.string() + ": cannot write the checkpoint");
-            }
-            std::filesystem::rename(temporary, path, error);
-            if (error)
-                throw gfdr::ConfigError(path.string() + ": cannot write the checkpoint (" +
-                                        error.message() + ")");
+            // Written aside and renamed: a kill never leaves half a checkpoint.
+            gfdr::write_files_atomically(
+                out_dir, {{"checkpoint.bin", gfdr::serialize_checkpoint(checkpoint)}});
         };
         if (!resume_dir.empty()) {
             if (!assignments.empty())

@@ -1,6 +1,7 @@
 // verify --list | --case NAME [--scale quick|full] [--seed S] [--threads N] [--out DIR]
 // Exit: 0 the case passes (every check, power checks failing as they should), 1 it fails,
 // 2 bad usage, 3 internal error.
+#include "atomic_file.hpp"
 #include "cases.hpp"
 #include "errors.hpp"
 #include "run_info.hpp"
@@ -12,8 +13,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace gfdr::verify;
@@ -24,16 +26,6 @@ std::string number(double value) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%.10g", value);
     return buffer;
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-    const fs::path temporary = path.string() + ".tmp";
-    {
-        std::ofstream out(temporary, std::ios::binary);
-        out << text;
-        if (!out) throw gfdr::ConfigError(path.string() + ": cannot write");
-    }
-    fs::rename(temporary, path);
 }
 
 std::string table_text(const Table& table) {
@@ -136,7 +128,6 @@ int main(int argc, char** argv) {
         std::printf("%s: %s (%.1f s, %.3g events)\n", chosen->name.c_str(),
                     passed ? "PASSED" : "FAILED", wall, result.events);
 
-        fs::create_directories(dir);
         nlohmann::json summary;
         summary["case"] = chosen->name;
         summary["claim"] = chosen->claim;
@@ -171,9 +162,10 @@ int main(int argc, char** argv) {
             checks.rows.push_back({c.measured, c.error, c.expected, c.systematic, c.z(),
                                    c.threshold, c.power ? 1.0 : 0.0, c.passed() ? 1.0 : 0.0});
         }
-        write_text(dir / "checks.tsv", table_text(checks));
-        for (const Table& t : result.tables) write_text(dir / (t.name + ".tsv"), table_text(t));
-        write_text(dir / "summary.json", summary.dump(2) + "\n");
+        std::vector<std::pair<std::string, std::string>> files{{"checks.tsv", table_text(checks)}};
+        for (const Table& t : result.tables) files.emplace_back(t.name + ".tsv", table_text(t));
+        files.emplace_back("summary.json", summary.dump(2) + "\n");
+        gfdr::write_files_atomically(dir, files);
         const std::string plot = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
                                  "/verification/plot_case.py '" + dir.string() +
                                  "' >/dev/null 2>&1";

@@ -658,8 +658,8 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
                                {"fit_stride_bins", response_stride}};
 
         if (spectrum) {
-            const FdrComparison fdr =
-                compare_fdr(*spectrum, temperatures, response, grid, response.realizations);
+            const FdrComparison fdr = compare_fdr(*spectrum, temperatures, response, grid,
+                                                  static_cast<double>(response.realizations) - 1.0);
             const std::size_t stride =
                 band_stride(grid.spacing, independent_bin_stride(window), resolution);
             std::vector<int> in_band;

@@ -1,4 +1,5 @@
 #include "campaign.hpp"
+#include "atomic_file.hpp"
 
 #include "checkpoint.hpp"
 #include "errors.hpp"

@@ -686,20 +686,40 @@ FigureOutput figure9(Campaign& campaign) {
     return f;
 }
 
-// The chi'' the FDR predicts for the response estimator (windowed_fdr.hpp): from the stationary
-// records' autocovariance, through the windows of the +dg and -dg estimates (lambda = 1 +- dg/g
-// stretches each in the unperturbed time) and averaged as their estimates are (`signs`: +1 and
-// -1; one sign alone for that sign's estimate). Jackknife over
-// the campaign's groups of stationary realizations (realization r in group r % groups, as the
-// stationary measurement groups them: its T_eff are per group). None when the stationary
-// records are shorter than the stretched step records (tiny test campaigns).
+// The chi'' the FDR predicts for the response estimators (windowed_fdr.hpp): from the stationary
+// records' autocovariance, through the window of the +dg and of the -dg estimate (lambda =
+// 1 +- dg/g stretches each in the unperturbed time), and their average as the +-dg estimate
+// averages them. Jackknife over the campaign's groups of stationary realizations (realization r
+// in group r % groups, as the stationary measurement groups them: its T_eff are per group).
+// None when the stationary records are shorter than the stretched step records (tiny test
+// campaigns).
 struct WindowedPrediction {
     std::vector<double> value, error;
     std::vector<std::vector<double>> replicates; // delete-one-group jackknife
 };
-std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneData& d,
-                                                      const analysis::FrequencyGrid& grid,
-                                                      std::vector<double> signs = {1.0, -1.0}) {
+struct WindowedPredictions {
+    WindowedPrediction average, plus, minus;
+};
+
+// The jackknife error of each bin from the delete-one-group replicates.
+WindowedPrediction with_jackknife_error(std::vector<double> value,
+                                        std::vector<std::vector<double>> replicates) {
+    std::vector<double> error(value.size(), 0.0), bin(replicates.size());
+    for (std::size_t j = 0; j < value.size(); ++j) {
+        for (std::size_t g = 0; g < replicates.size(); ++g) bin[g] = replicates[g][j];
+        error[j] = std::sqrt(analysis::jackknife_variance(bin));
+    }
+    return WindowedPrediction{std::move(value), std::move(error), std::move(replicates)};
+}
+
+std::vector<double> half_sum(const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> out(a.size());
+    for (std::size_t j = 0; j < a.size(); ++j) out[j] = 0.5 * a[j] + 0.5 * b[j];
+    return out;
+}
+
+std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, SceneData& d,
+                                                        const analysis::FrequencyGrid& grid) {
     const double dt = d.scene.sample_interval, step = campaign.sizes().relative_step;
     const double window = campaign.sizes().integration * d.base.time_scale;
     const double record = static_cast<double>(d.runs["plus"].front().samples.size()) * dt;
@@ -720,7 +740,8 @@ std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneD
         group_n[r % groups] += 1.0;
     }
     for (std::size_t g = 0; g < groups; ++g) group_t[g] = temperatures[g] * group_n[g];
-    auto predict = [&](std::size_t left_out) {
+    // The prediction for the window of sign +-1 from all groups but `left_out`.
+    auto predict = [&](std::size_t left_out, double sign) {
         std::vector<double> c(lags, 0.0);
         double t = 0.0, n = 0.0;
         for (std::size_t g = 0; g < groups; ++g) {
@@ -730,26 +751,20 @@ std::optional<WindowedPrediction> windowed_prediction(Campaign& campaign, SceneD
             n += group_n[g];
         }
         for (double& v : c) v /= n;
-        std::vector<double> out(grid.count, 0.0);
-        if (signs.empty()) throw std::invalid_argument("windowed_prediction: no sign");
-        const double weight = 1.0 / static_cast<double>(signs.size());
-        for (const double sign : signs) {
-            const double lambda = 1.0 + sign * step;
-            const auto p = analysis::windowed_fdr_prediction(c, dt, t / n, lambda * window,
-                                                             lambda * tail, grid);
-            for (std::size_t j = 0; j < grid.count; ++j) out[j] += weight * p[j];
-        }
-        return out;
+        const double lambda = 1.0 + sign * step;
+        return analysis::windowed_fdr_prediction(c, dt, t / n, lambda * window, lambda * tail,
+                                                 grid);
     };
-    const auto all = predict(groups);
-    std::vector<double> error(grid.count, 0.0), bin(groups);
-    std::vector<std::vector<double>> loo;
-    for (std::size_t g = 0; g < groups; ++g) loo.push_back(predict(g));
-    for (std::size_t j = 0; j < grid.count; ++j) {
-        for (std::size_t g = 0; g < groups; ++g) bin[g] = loo[g][j];
-        error[j] = std::sqrt(analysis::jackknife_variance(bin));
+    std::vector<std::vector<double>> plus, minus, average;
+    for (std::size_t g = 0; g < groups; ++g) {
+        plus.push_back(predict(g, 1.0));
+        minus.push_back(predict(g, -1.0));
+        average.push_back(half_sum(plus.back(), minus.back()));
     }
-    return WindowedPrediction{all, error, loo};
+    const auto all_plus = predict(groups, 1.0), all_minus = predict(groups, -1.0);
+    return WindowedPredictions{with_jackknife_error(half_sum(all_plus, all_minus), average),
+                               with_jackknife_error(all_plus, plus),
+                               with_jackknife_error(all_minus, minus)};
 }
 
 // lhs = omega S / 2 T_eff and rhs = chi'' with the band statistic over [low, high] (omega_hat);
@@ -804,7 +819,7 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
     const auto grid = response_grid(d);
     const auto fdr =
         analysis::compare_fdr(d.stationary.spectrum, d.stationary.effective_temperature, m.response,
-                              grid, m.response.realizations);
+                              grid, m.response_error_dof);
     const double time_scale = d.c / d.scene.gravity;
     const std::size_t stride = analysis::band_stride(
         grid.spacing, analysis::independent_bin_stride(d.stationary.spectrum.window),
@@ -820,23 +835,21 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                  std::nullopt,
                  std::nullopt,
                  {}};
-    const auto prediction = windowed_prediction(campaign, d, grid);
-    if (!prediction) return out;
+    const auto predictions = windowed_predictions(campaign, d, grid);
+    if (!predictions) return out;
     const double low = low_hat / time_scale, high = high_hat / time_scale;
     const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
-    const double rhs_dof = static_cast<double>(m.response.realizations) - 1.0;
-    const auto matched = matched_comparison(fdr, m.response, *prediction, lhs_dof, rhs_dof);
+    const auto matched =
+        matched_comparison(fdr, m.response, predictions->average, lhs_dof, m.response_error_dof);
     out.matched = analysis::fdr_band_statistic(matched, low, high, stride);
-    out.scale = matched_scale(matched, *prediction, low, high, stride);
+    out.scale = matched_scale(matched, predictions->average, low, high, stride);
     json t_fdr{{"ratio", out.scale->ratio}, {"error", out.scale->error}};
     for (const double sign : {1.0, -1.0}) {
-        const auto own = windowed_prediction(campaign, d, grid, {sign});
-        if (!own) break;
+        const auto& own = sign > 0.0 ? predictions->plus : predictions->minus;
         const auto& response = sign > 0.0 ? m.plus : m.minus;
         const double own_rhs_dof = static_cast<double>(response.realizations) - 1.0;
-        out.per_sign.push_back(
-            matched_scale(matched_comparison(fdr, response, *own, lhs_dof, own_rhs_dof), *own, low,
-                          high, stride));
+        out.per_sign.push_back(matched_scale(
+            matched_comparison(fdr, response, own, lhs_dof, own_rhs_dof), own, low, high, stride));
         t_fdr[sign > 0.0 ? "plus" : "minus"] = {{"ratio", out.per_sign.back().ratio},
                                                 {"error", out.per_sign.back().error}};
     }

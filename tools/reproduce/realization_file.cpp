@@ -1,10 +1,10 @@
 #include "realization_file.hpp"
 
+#include "atomic_file.hpp"
 #include "checkpoint.hpp"
 #include "errors.hpp"
 
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -66,21 +66,6 @@ class Reader {
 };
 
 } // namespace
-
-void write_file_atomically(const std::string& path, const std::string& text) {
-    const std::string temporary = path + ".partial";
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.flush();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(temporary, ignored);
-            throw ConfigError(path + ": cannot write (disk full or folder not writable)");
-        }
-    }
-    std::filesystem::rename(temporary, path);
-}
 
 void write_realization(const std::string& path, const verify::Realization& r) {
     Writer w;

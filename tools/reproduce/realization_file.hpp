@@ -16,7 +16,4 @@ void write_realization(const std::string& path, const verify::Realization& reali
 // nullopt if the file is missing; throws ConfigError if it is truncated, corrupt or foreign.
 std::optional<verify::Realization> read_realization(const std::string& path);
 
-// Writes `text` to `path` through a temporary file and a rename.
-void write_file_atomically(const std::string& path, const std::string& text);
-
 } // namespace gfdr::reproduce

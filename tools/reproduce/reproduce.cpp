@@ -1,6 +1,7 @@
 // reproduce: runs the ensembles the paper's figures need (resumable, on OpenMP threads and MPI
 // ranks), then writes figures/figN.json, a PNG per figure and REPORT.md (the paper's claims
 // next to ours). Exit codes: 0 done, 2 bad input, 3 internal error.
+#include "atomic_file.hpp"
 #include "campaign.hpp"
 #include "errors.hpp"
 #include "figures.hpp"

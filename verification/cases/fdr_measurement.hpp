@@ -46,6 +46,8 @@ struct ResponseMeasurement {
     analysis::FrequencyResponse plus, minus; // from +dg and -dg steps separately (scaled)
     analysis::MeanRelaxation relaxation_plus, relaxation_minus; // <Z>_t - Z_inf after the step
     int realizations = 0;                                       // per sign
+    // The dofs of response's error: G - 1 from each sign's G group means.
+    double response_error_dof = 0.0;
     double events = 0.0;
 };
 

@@ -57,13 +57,13 @@ CaseResult r1_equilibrium(const CaseOptions& options) {
     }
     const std::vector<double> t0(stationary.effective_temperature.size(), 1.0);
     const std::vector<double> cold(stationary.effective_temperature.size(), full ? 0.9 : 0.85);
-    const auto fdr = analysis::compare_fdr(spectrum, t0, response.response, grid,
-                                           response.response.realizations);
-    const auto fdr_cold = analysis::compare_fdr(spectrum, cold, response.response, grid,
-                                                response.response.realizations);
+    const auto fdr =
+        analysis::compare_fdr(spectrum, t0, response.response, grid, response.response_error_dof);
+    const auto fdr_cold =
+        analysis::compare_fdr(spectrum, cold, response.response, grid, response.response_error_dof);
     const auto fdr_teff =
         analysis::compare_fdr(spectrum, stationary.effective_temperature, response.response, grid,
-                              response.response.realizations);
+                              response.response_error_dof);
     // Bins are taken at a stride wide enough that the z-scores are nearly independent.
     const double response_resolution = 2.0 * M_PI / (1.1 * integration_time);
     const std::size_t stride = analysis::band_stride(

@@ -12,7 +12,7 @@ namespace gfdr::analysis {
 
 FdrComparison compare_fdr(const SpectrumEstimate& spectrum, std::span<const double> temperatures,
                           const FrequencyResponse& response, const FrequencyGrid& grid,
-                          std::size_t step_realizations) {
+                          double response_error_dof) {
     const std::size_t realizations = spectrum.per_realization.size();
     if (realizations < 2 || realizations != temperatures.size())
         throw std::invalid_argument(
@@ -52,7 +52,7 @@ FdrComparison compare_fdr(const SpectrumEstimate& spectrum, std::span<const doub
         }
         out.lhs_error[j] = std::sqrt(jackknife_variance(leave_one_out));
     }
-    score_fdr(out, r - 1.0, static_cast<double>(step_realizations) - 1.0);
+    score_fdr(out, r - 1.0, response_error_dof);
     return out;
 }
 

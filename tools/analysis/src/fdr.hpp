@@ -32,10 +32,12 @@ struct FdrComparison {
 
 // `spectrum` must keep its per-realization periodograms, paired with the per-realization
 // T_eff,r = M <V_z²>_r; `response` must lie on spectrum bins grid.first_index + i (same ω).
+// `response_error_dof`: the dofs of the response's error estimate (realizations − 1 for one
+// estimate from independent realizations).
 FdrComparison compare_fdr(const SpectrumEstimate& spectrum,
                           std::span<const double> effective_temperature_per_realization,
                           const FrequencyResponse& response, const FrequencyGrid& grid,
-                          std::size_t step_realizations);
+                          double response_error_dof);
 
 // Fills z_score and dof from lhs, rhs and their errors, with lhs_dof and rhs_dof the dofs of
 // the two error estimates (what compare_fdr does; for another left side, e.g. windowed_fdr).

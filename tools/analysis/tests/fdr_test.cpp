@@ -63,8 +63,8 @@ TEST(Fdr, HoldsForSyntheticDataAndFailsWithAWrongEffectiveTemperature) {
         const SyntheticFdrData d = make_data(o, seed += 10);
         EXPECT_EQ(d.stride, 7u);
         std::vector<int> used;
-        const FdrComparison fdr =
-            compare_fdr(d.spectrum, d.temperatures, d.response, d.grid, d.step_realizations);
+        const FdrComparison fdr = compare_fdr(d.spectrum, d.temperatures, d.response, d.grid,
+                                              static_cast<double>(d.step_realizations) - 1.0);
         const ChiSquareSummary good = fdr_band_statistic(fdr, 0.5, 4.0, d.stride, &used);
         EXPECT_TRUE(consistent(good, "FDR with T_eff = M<V²>"));
         EXPECT_GE(good.points, 15u);
@@ -72,8 +72,8 @@ TEST(Fdr, HoldsForSyntheticDataAndFailsWithAWrongEffectiveTemperature) {
         for (double factor : {1.1, 0.9}) {
             std::vector<double> off = d.temperatures;
             for (double& t : off) t *= factor;
-            const FdrComparison wrong =
-                compare_fdr(d.spectrum, off, d.response, d.grid, d.step_realizations);
+            const FdrComparison wrong = compare_fdr(d.spectrum, off, d.response, d.grid,
+                                                    static_cast<double>(d.step_realizations) - 1.0);
             const ChiSquareSummary bad = fdr_band_statistic(wrong, 0.5, 4.0, d.stride);
             EXPECT_TRUE(rejected(bad, "FDR with T_eff × " + std::to_string(factor)));
             std::printf("[ stats    ] Ω=%.2f μ=%.2f: T_eff=%.5f (true %.5f) FDR %s | T_eff×%.1f: "
@@ -99,7 +99,7 @@ TEST(Fdr, LhsIsTheSpectrumOverTwiceTheTemperature) {
     r.angular_frequency = {0.5, 1.0};
     r.imag_part = {0.25, 0.75};
     r.imag_error = {0.1, 0.1};
-    const FdrComparison f = compare_fdr(s, temperatures, r, {0.5, 1, 2}, 3);
+    const FdrComparison f = compare_fdr(s, temperatures, r, {0.5, 1, 2}, 2.0);
     EXPECT_TRUE(test::within(f.lhs[0], 0.5 * 2 / 4.0, 1e-15, "lhs"));
     const double sigma_s = std::sqrt(((1 - 2) * (1 - 2) + (3 - 2) * (3 - 2) + 0.0) / 2 / 3);
     EXPECT_TRUE(test::within(f.lhs_error[0], 0.5 * sigma_s / 4.0, 1e-15, "lhs error"));
@@ -126,15 +126,15 @@ TEST(FdrScale, RecoversTheTemperatureAndRejectsAFivePercentWrongOne) {
     // T_eff, which the band's chi^2 need not reject, moves it by ~5 errors.
     const LangevinOscillator o{1.7, 0.5, 1.0, 0.5};
     const SyntheticFdrData d = make_data(o, 900);
-    const FdrComparison fdr =
-        compare_fdr(d.spectrum, d.temperatures, d.response, d.grid, d.step_realizations);
+    const FdrComparison fdr = compare_fdr(d.spectrum, d.temperatures, d.response, d.grid,
+                                          static_cast<double>(d.step_realizations) - 1.0);
     const FdrScale fit = fit_fdr_scale(fdr, 0.5, 4.0, d.stride);
     EXPECT_TRUE(test::z_within(fit.ratio, 1.0, fit.error, test::kZThreshold, "T_FDR / T_eff"));
     EXPECT_LT(fit.error, 0.015); // fine enough for a 5% test
     std::vector<double> hot = d.temperatures;
     for (double& t : hot) t *= 1.05;
-    const FdrComparison wrong =
-        compare_fdr(d.spectrum, hot, d.response, d.grid, d.step_realizations);
+    const FdrComparison wrong = compare_fdr(d.spectrum, hot, d.response, d.grid,
+                                            static_cast<double>(d.step_realizations) - 1.0);
     const FdrScale off = fit_fdr_scale(wrong, 0.5, 4.0, d.stride);
     EXPECT_FALSE(test::z_within(off.ratio, 1.0, off.error, test::kZThreshold, "T_eff x 1.05"));
     const ChiSquareSummary band = fdr_band_statistic(wrong, 0.5, 4.0, d.stride);
