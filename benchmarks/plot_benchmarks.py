@@ -91,8 +91,8 @@ def accuracy_tables_and_plot(acc, out):
                      f"{c['reference_response']['realizations_per_sign']} realizations per sign, "
                      f"{c['reference_response']['cpu_seconds']:.0f} CPU s)\n")
         lines.append("| sweep | realizations | record [tau] | CPU s | T_eff | SE T_eff | K-bar | "
-                     "SE K-bar | T_FDR | SE T_FDR |")
-        lines.append("|---|---|---|---|---|---|---|---|---|---|")
+                     "SE K-bar | T_FDR | SE T_FDR | T_FDR / T_eff | SE |")
+        lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for sweep, style in (("by_realizations", "-"), ("by_record_length", "--")):
             pts = sorted(c[sweep], key=lambda p: p["cpu_seconds"])
             for p in pts:
@@ -100,7 +100,9 @@ def accuracy_tables_and_plot(acc, out):
                     f"| {sweep.replace('by_', '')} | {p['realizations']} | "
                     f"{p['record_length']:.0f} | {p['cpu_seconds']:.1f} | {p['t_eff']:.4f} | "
                     f"{p['t_eff_error']:.4f} | {p['k_bar']:.4f} | {p['k_bar_error']:.5f} | "
-                    f"{p['fdr']['t_fdr']:.3f} | {p['fdr']['t_fdr_error']:.3f} |")
+                    f"{p['fdr']['t_fdr']:.3f} | {p['fdr']['t_fdr_error']:.3f} | "
+                    f"{p['fdr']['t_fdr_over_t_eff']:.3f} | "
+                    f"{p['fdr']['t_fdr_over_t_eff_error']:.3f} |")
             cpu = np.array([p["cpu_seconds"] for p in pts])
             for ax, (key, label) in zip(axes.flat, quantities):
                 values = [p["fdr"][key] if key == "t_fdr_error" else p[key] for p in pts]
@@ -112,15 +114,26 @@ def accuracy_tables_and_plot(acc, out):
             lines.append("\nResponse at equal cost (dg/g against the error of the linear-response "
                          "estimate; T_FDR from the 128-realization spectrum):\n")
             lines.append("| dg/g | realizations/sign | CPU s | chi'' statistical (rel. to peak) | "
-                         "first-order term (rel.) | remainder dg/g x it (rel.) | T_FDR | SE T_FDR |")
-            lines.append("|---|---|---|---|---|---|---|---|")
+                         "first-order term (rel.) | remainder dg/g x it (rel.) | T_FDR | SE T_FDR "
+                         "| T_FDR / T_eff | SE |")
+            lines.append("|---|---|---|---|---|---|---|---|---|---|")
             steps = c["response_by_step"]
             for p in steps:
                 lines.append(
                     f"| {p['relative_step']} | {p['realizations_per_sign']} | "
                     f"{p['cpu_seconds']:.0f} | {p['chi2_statistical_relative']:.3f} | "
                     f"{p['chi2_first_order_relative']:.3f} | {p['chi2_remainder_relative']:.4f} | "
-                    f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} |")
+                    f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} | "
+                    f"{p['t_fdr_over_t_eff']:.3f} | {p['t_fdr_over_t_eff_error']:.3f} |")
+            lines.append("\nResponse, more realizations at dg/g = 0.2:\n")
+            lines.append("| realizations/sign | CPU s | T_FDR | SE T_FDR | T_FDR / T_eff | SE |")
+            lines.append("|---|---|---|---|---|---|")
+            for p in c["response_by_realizations"]:
+                lines.append(f"| {p['realizations_per_sign']} | {p['cpu_seconds']:.0f} | "
+                             f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} | "
+                             f"{p['t_fdr_over_t_eff']:.3f} | {p['t_fdr_over_t_eff_error']:.3f} |")
+            if case != "r1_equilibrium":
+                continue
             ax = axes.flat[3]
             dg = np.array([p["relative_step"] for p in steps])
             ax.loglog(dg, [p["chi2_statistical_relative"] for p in steps], "-o",
@@ -135,12 +148,6 @@ def accuracy_tables_and_plot(acc, out):
             ax.set_ylabel("error")
             ax.set_title("r = 1 response: step size at equal cost")
             ax.legend(fontsize=7)
-            lines.append("\nResponse, more realizations at dg/g = 0.2:\n")
-            lines.append("| realizations/sign | CPU s | T_FDR | SE T_FDR |")
-            lines.append("|---|---|---|---|")
-            for p in c["response_by_realizations"]:
-                lines.append(f"| {p['realizations_per_sign']} | {p['cpu_seconds']:.0f} | "
-                             f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} |")
     for ax in list(axes.flat)[:3]:
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)

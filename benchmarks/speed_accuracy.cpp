@@ -3,8 +3,9 @@
 // r = 0.99, it measures (with verify's own measure_stationary / measure_response) the standard
 // errors of T_eff = M <V_z^2>, of K-bar and of T_FDR (the temperature that makes the FDR hold
 // over the band, fitted as in r1_equilibrium: the accuracy of the band statistic) against the
-// CPU seconds spent, as the number of realizations and the record length grow; and, at r = 1,
-// the error of the linear-response estimate against dg/g at equal cost (same realizations).
+// CPU seconds spent, as the number of realizations and the record length grow; and, on both,
+// the error of the linear-response estimate against dg/g at equal cost (same realizations),
+// with T_FDR / T_eff at each dg/g (at r < 1 whether it tends to 1 as dg/g -> 0).
 //   speed_accuracy [--smoke] --out speed_accuracy.json
 // --smoke: tiny sizes, seconds (the CTest run); the figures then mean nothing.
 #include "atomic_file.hpp"
@@ -66,12 +67,17 @@ analysis::FrequencyGrid band_grid(const Setup& s, const analysis::SpectrumEstima
     return grid;
 }
 
-// T_FDR/T0 and its error from the band, and the band chi^2, as r1_equilibrium computes them.
+// T_FDR/T0 and its error from the band, and the band chi^2, as r1_equilibrium computes them;
+// and T_FDR/T_eff, the FDR's temperature against the measured T_eff (per realization, as Figs.
+// 10-11 pair them): at r < 1 the FDR is expected with T_eff, not T0.
 nlohmann::json fdr_fit(const Setup& s, const StationaryMeasurement& stationary,
                        const ResponseMeasurement& response, const analysis::FrequencyGrid& grid) {
     const std::vector<double> t0(stationary.effective_temperature.size(), 1.0);
     const auto fdr = analysis::compare_fdr(stationary.spectrum, t0, response.response, grid,
                                            response.response_error_dof);
+    const auto fdr_teff =
+        analysis::compare_fdr(stationary.spectrum, stationary.effective_temperature,
+                              response.response, grid, response.response_error_dof);
     const double response_resolution = 2.0 * M_PI / (1.1 * s.integration_time);
     const std::size_t stride = analysis::band_stride(
         grid.spacing, analysis::independent_bin_stride(stationary.spectrum.window),
@@ -79,8 +85,12 @@ nlohmann::json fdr_fit(const Setup& s, const StationaryMeasurement& stationary,
     const auto band = analysis::fdr_band_statistic(fdr, grid.omega(0), s.omega_high, stride);
     const analysis::FdrScale scale =
         analysis::fit_fdr_scale(fdr, grid.omega(0), s.omega_high, stride);
+    const analysis::FdrScale scale_teff =
+        analysis::fit_fdr_scale(fdr_teff, grid.omega(0), s.omega_high, stride);
     return {{"t_fdr", scale.ratio},
             {"t_fdr_error", scale.error},
+            {"t_fdr_over_t_eff", scale_teff.ratio},
+            {"t_fdr_over_t_eff_error", scale_teff.error},
             {"band_chi_square", band.chi_square},
             {"band_points", band.points}};
 }
@@ -122,7 +132,7 @@ nlohmann::json stationary_point(const Timed& t, int realizations, int segments,
 
 // Realizations grow at a fixed record, then the record grows at fixed realizations; each
 // stationary point gets its T_FDR from one response measurement (its cost is listed apart).
-nlohmann::json sweep(const char* name, double restitution, bool smoke, bool response_sweeps) {
+nlohmann::json sweep(const char* name, double restitution, bool smoke) {
     std::fprintf(stderr, "%s: equilibrating\n", name);
     const Setup s = make_setup(restitution, smoke);
     const std::vector<int> realization_counts =
@@ -168,7 +178,6 @@ nlohmann::json sweep(const char* name, double restitution, bool smoke, bool resp
     out["reference_response"] = {{"relative_step", reference_step},
                                  {"realizations_per_sign", reference_realizations},
                                  {"cpu_seconds", reference_cpu}};
-    if (!response_sweeps) return out;
 
     // The response: more realizations at dg/g = 0.2, then dg/g at equal cost.
     const std::vector<int> response_counts =
@@ -242,8 +251,8 @@ int main(int argc, char** argv) {
     result["compiler"] = compiler_string();
     result["flags"] = compile_flags();
     result["smoke"] = smoke;
-    result["r1_equilibrium"] = sweep("r1_equilibrium", 1.0, smoke, true);
-    result["r0.99"] = sweep("r0.99", 0.99, smoke, false);
+    result["r1_equilibrium"] = sweep("r1_equilibrium", 1.0, smoke);
+    result["r0.99"] = sweep("r0.99", 0.99, smoke);
     result["total_cpu_seconds"] = cpu_seconds() - start;
     result["wall_seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
