@@ -13,6 +13,7 @@ import json
 import os
 import re
 from collections import defaultdict
+from math import nan
 
 import matplotlib
 
@@ -101,8 +102,8 @@ def accuracy_tables_and_plot(acc, out):
                     f"{p['record_length']:.0f} | {p['cpu_seconds']:.1f} | {p['t_eff']:.4f} | "
                     f"{p['t_eff_error']:.4f} | {p['k_bar']:.4f} | {p['k_bar_error']:.5f} | "
                     f"{p['fdr']['t_fdr']:.3f} | {p['fdr']['t_fdr_error']:.3f} | "
-                    f"{p['fdr']['t_fdr_over_t_eff']:.3f} | "
-                    f"{p['fdr']['t_fdr_over_t_eff_error']:.3f} |")
+                    f"{p['fdr'].get('t_fdr_over_t_eff', nan):.3f} | "
+                    f"{p['fdr'].get('t_fdr_over_t_eff_error', nan):.3f} |")
             cpu = np.array([p["cpu_seconds"] for p in pts])
             for ax, (key, label) in zip(axes.flat, quantities):
                 values = [p["fdr"][key] if key == "t_fdr_error" else p[key] for p in pts]
@@ -124,14 +125,14 @@ def accuracy_tables_and_plot(acc, out):
                     f"{p['cpu_seconds']:.0f} | {p['chi2_statistical_relative']:.3f} | "
                     f"{p['chi2_first_order_relative']:.3f} | {p['chi2_remainder_relative']:.4f} | "
                     f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} | "
-                    f"{p['t_fdr_over_t_eff']:.3f} | {p['t_fdr_over_t_eff_error']:.3f} |")
+                    f"{p.get('t_fdr_over_t_eff', nan):.3f} | {p.get('t_fdr_over_t_eff_error', nan):.3f} |")
             lines.append("\nResponse, more realizations at dg/g = 0.2:\n")
             lines.append("| realizations/sign | CPU s | T_FDR | SE T_FDR | T_FDR / T_eff | SE |")
             lines.append("|---|---|---|---|---|---|")
             for p in c["response_by_realizations"]:
                 lines.append(f"| {p['realizations_per_sign']} | {p['cpu_seconds']:.0f} | "
                              f"{p['t_fdr']:.3f} | {p['t_fdr_error']:.3f} | "
-                             f"{p['t_fdr_over_t_eff']:.3f} | {p['t_fdr_over_t_eff_error']:.3f} |")
+                             f"{p.get('t_fdr_over_t_eff', nan):.3f} | {p.get('t_fdr_over_t_eff_error', nan):.3f} |")
             if case != "r1_equilibrium":
                 continue
             ax = axes.flat[3]

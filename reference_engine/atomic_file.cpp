@@ -13,50 +13,54 @@ std::filesystem::path temporary_for(const std::filesystem::path& path) {
     return path.string() + ".partial";
 }
 
+void remove_temporaries(const std::filesystem::path& directory, std::span<const OutputFile> files) {
+    std::error_code ignored;
+    for (const OutputFile& file : files)
+        std::filesystem::remove(temporary_for(directory / file.name), ignored);
+}
+
 void write_temporary(const std::filesystem::path& path, std::string_view bytes) {
-    const std::filesystem::path temporary = temporary_for(path);
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    std::ofstream out(temporary_for(path), std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.close(); // flushes, so a failure of the last write shows in the state checked below
-    if (!out) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
+    if (!out)
         throw ConfigError(path.string() + ": cannot write (disk full or folder not writable)");
-    }
 }
 
 void rename_into_place(const std::filesystem::path& path) {
     std::error_code error;
     std::filesystem::rename(temporary_for(path), path, error);
-    if (error) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary_for(path), ignored);
+    if (error)
         throw ConfigError(path.string() + ": cannot rename into place (" + error.message() + ")");
-    }
 }
 
 } // namespace
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
-    write_temporary(path, bytes);
-    rename_into_place(path);
+    try {
+        write_temporary(path, bytes);
+        rename_into_place(path);
+    } catch (const ConfigError&) {
+        std::error_code ignored;
+        std::filesystem::remove(temporary_for(path), ignored);
+        throw;
+    }
 }
 
 void write_files_atomically(const std::filesystem::path& directory,
-                            const std::vector<std::pair<std::string, std::string>>& files) {
+                            std::span<const OutputFile> files) {
     std::error_code error;
     std::filesystem::create_directories(directory, error);
     if (error || !std::filesystem::is_directory(directory))
         throw ConfigError(directory.string() + ": cannot create the output folder (" +
                           error.message() + ")");
     try {
-        for (const auto& [name, bytes] : files) write_temporary(directory / name, bytes);
+        for (const OutputFile& file : files) write_temporary(directory / file.name, file.bytes);
+        for (const OutputFile& file : files) rename_into_place(directory / file.name);
     } catch (const ConfigError&) {
-        for (const auto& [name, bytes] : files)
-            std::filesystem::remove(temporary_for(directory / name), error);
+        remove_temporaries(directory, files);
         throw;
     }
-    for (const auto& [name, bytes] : files) rename_into_place(directory / name);
 }
 
 } // namespace gfdr

@@ -9,8 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -238,13 +236,14 @@ RunResult run_simulation(Engine& engine, std::uint64_t first_sample, bool quiet,
 }
 
 void write_run_directory(const std::string& directory, const Scene& scene, const RunResult& run) {
-    write_files_atomically(directory,
-                           {
-                               {"timeseries.tsv", timeseries_text(scene, run)},
-                               {"profile.tsv", profile_text(scene, run)},
-                               {"checkpoint.bin", serialize_checkpoint(run.final_checkpoint)},
-                               {"summary.json", summary_text(scene, run)},
-                           });
+    const std::string timeseries = timeseries_text(scene, run), profile = profile_text(scene, run),
+                      checkpoint = serialize_checkpoint(run.final_checkpoint),
+                      summary = summary_text(scene, run);
+    const OutputFile files[] = {{"timeseries.tsv", timeseries},
+                                {"profile.tsv", profile},
+                                {"checkpoint.bin", checkpoint},
+                                {"summary.json", summary}};
+    write_files_atomically(directory, files);
 }
 
 } // namespace gfdr

@@ -72,8 +72,9 @@ int main(int argc, char** argv) {
         control.checkpoint_every = checkpoint_every;
         control.save = [&](const gfdr::Checkpoint& checkpoint) {
             // Written aside and renamed: a kill never leaves half a checkpoint.
-            gfdr::write_files_atomically(
-                out_dir, {{"checkpoint.bin", gfdr::serialize_checkpoint(checkpoint)}});
+            const std::string bytes = gfdr::serialize_checkpoint(checkpoint);
+            const gfdr::OutputFile file{"checkpoint.bin", bytes};
+            gfdr::write_files_atomically(out_dir, {&file, 1});
         };
         if (!resume_dir.empty()) {
             if (!assignments.empty())

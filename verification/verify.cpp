@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <thread>
-#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -162,9 +161,13 @@ int main(int argc, char** argv) {
             checks.rows.push_back({c.measured, c.error, c.expected, c.systematic, c.z(),
                                    c.threshold, c.power ? 1.0 : 0.0, c.passed() ? 1.0 : 0.0});
         }
-        std::vector<std::pair<std::string, std::string>> files{{"checks.tsv", table_text(checks)}};
-        for (const Table& t : result.tables) files.emplace_back(t.name + ".tsv", table_text(t));
-        files.emplace_back("summary.json", summary.dump(2) + "\n");
+        std::vector<std::string> texts{table_text(checks)};
+        for (const Table& t : result.tables) texts.push_back(table_text(t));
+        texts.push_back(summary.dump(2) + "\n");
+        std::vector<gfdr::OutputFile> files{{"checks.tsv", texts.front()}};
+        for (std::size_t i = 0; i < result.tables.size(); ++i)
+            files.push_back({result.tables[i].name + ".tsv", texts[i + 1]});
+        files.push_back({"summary.json", texts.back()});
         gfdr::write_files_atomically(dir, files);
         const std::string plot = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
                                  "/verification/plot_case.py '" + dir.string() +

@@ -1,5 +1,5 @@
 gfdr_add_gtest(engine_unit_tests
-  SOURCES kernels_test.cpp engine_test.cpp scene_test.cpp simulation_test.cpp
+  SOURCES atomic_file_test.cpp kernels_test.cpp engine_test.cpp scene_test.cpp simulation_test.cpp
   LIBS gfdr_engine
   LABELS unit)
 

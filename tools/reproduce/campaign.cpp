@@ -1,6 +1,6 @@
 #include "campaign.hpp"
-#include "atomic_file.hpp"
 
+#include "atomic_file.hpp"
 #include "checkpoint.hpp"
 #include "errors.hpp"
 #include "fdr_measurement.hpp"

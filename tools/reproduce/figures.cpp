@@ -686,13 +686,7 @@ FigureOutput figure9(Campaign& campaign) {
     return f;
 }
 
-// The chi'' the FDR predicts for the response estimators (windowed_fdr.hpp): from the stationary
-// records' autocovariance, through the window of the +dg and of the -dg estimate (lambda =
-// 1 +- dg/g stretches each in the unperturbed time), and their average as the +-dg estimate
-// averages them. Jackknife over the campaign's groups of stationary realizations (realization r
-// in group r % groups, as the stationary measurement groups them: its T_eff are per group).
-// None when the stationary records are shorter than the stretched step records (tiny test
-// campaigns).
+// A prediction of chi'' per bin with its delete-one-group jackknife.
 struct WindowedPrediction {
     std::vector<double> value, error;
     std::vector<std::vector<double>> replicates; // delete-one-group jackknife
@@ -718,6 +712,13 @@ std::vector<double> half_sum(const std::vector<double>& a, const std::vector<dou
     return out;
 }
 
+// The chi'' the FDR predicts for the response estimators (windowed_fdr.hpp): from the stationary
+// records' autocovariance, through the window of the +dg and of the -dg estimate (lambda =
+// 1 +- dg/g stretches each in the unperturbed time), and their average as the +-dg estimate
+// averages them. Jackknife over the campaign's groups of stationary realizations (realization r
+// in group r % groups, as the stationary measurement groups them: its T_eff are per group).
+// None when the stationary records are shorter than the stretched step records (tiny test
+// campaigns).
 std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, SceneData& d,
                                                         const analysis::FrequencyGrid& grid) {
     const double dt = d.scene.sample_interval, step = campaign.sizes().relative_step;

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <system_error>
 
 #ifndef GFDR_SOURCE_DIR
 #error "GFDR_SOURCE_DIR must name the source tree (for plot_figures.py)"
@@ -196,7 +197,11 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     const std::string& out = options.out;
     const auto outputs = reduce_figures(options);
     if (outputs.empty()) throw ConfigError(out + ": no requested figure has complete ensembles");
-    std::filesystem::create_directories(out + "/figures");
+    std::error_code error;
+    std::filesystem::create_directories(out + "/figures", error);
+    if (error)
+        throw ConfigError(out + "/figures: cannot create the output folder (" + error.message() +
+                          ")");
     const std::string provenance = provenance_json(options);
     nlohmann::json claims = nlohmann::json::array();
     for (const FigureOutput& f : outputs) {

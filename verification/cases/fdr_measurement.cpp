@@ -195,7 +195,7 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
         m.response.real_error[k] = 0.5 * std::hypot(m.plus.real_error[k], m.minus.real_error[k]);
         m.response.imag_error[k] = 0.5 * std::hypot(m.plus.imag_error[k], m.minus.imag_error[k]);
     }
-    m.response.realizations = 2 * m.plus.realizations;
+    m.response.realizations = 2 * m.plus.realizations; // group means in all (not its dof)
     m.response_error_dof = static_cast<double>(m.plus.realizations - 1 + m.minus.realizations - 1);
     return m;
 }

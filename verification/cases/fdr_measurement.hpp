@@ -46,7 +46,8 @@ struct ResponseMeasurement {
     analysis::FrequencyResponse plus, minus; // from +dg and -dg steps separately (scaled)
     analysis::MeanRelaxation relaxation_plus, relaxation_minus; // <Z>_t - Z_inf after the step
     int realizations = 0;                                       // per sign
-    // The dofs of response's error: G - 1 from each sign's G group means.
+    // The dofs of response's error, from each sign's G group means: 2 (G - 1), the
+    // Welch-Satterthwaite value when the two signs' errors are equal (their upper bound).
     double response_error_dof = 0.0;
     double events = 0.0;
 };
