@@ -48,7 +48,8 @@ class AtomicFile : public ::testing::Test {
         return found;
     }
     // The message of the ConfigError that `write` throws ("" if none).
-    template <class Write> static std::string error_of(Write write) {
+    template <class Write>
+    static std::string error_of(Write write) {
         try {
             write();
         } catch (const ConfigError& error) {
