@@ -741,8 +741,8 @@ std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, Scen
         group_n[r % groups] += 1.0;
     }
     for (std::size_t g = 0; g < groups; ++g) group_t[g] = temperatures[g] * group_n[g];
-    // The prediction for the window of sign +-1 from all groups but `left_out`.
-    auto predict = [&](std::size_t left_out, double sign) {
+    // The predictions for the windows of +dg and -dg from all groups but `left_out`.
+    auto predict = [&](std::size_t left_out) {
         std::vector<double> c(lags, 0.0);
         double t = 0.0, n = 0.0;
         for (std::size_t g = 0; g < groups; ++g) {
@@ -752,17 +752,21 @@ std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, Scen
             n += group_n[g];
         }
         for (double& v : c) v /= n;
-        const double lambda = 1.0 + sign * step;
-        return analysis::windowed_fdr_prediction(c, dt, t / n, lambda * window, lambda * tail,
-                                                 grid);
+        auto for_sign = [&](double sign) {
+            const double lambda = 1.0 + sign * step;
+            return analysis::windowed_fdr_prediction(c, dt, t / n, lambda * window, lambda * tail,
+                                                     grid);
+        };
+        return std::make_pair(for_sign(1.0), for_sign(-1.0));
     };
     std::vector<std::vector<double>> plus, minus, average;
     for (std::size_t g = 0; g < groups; ++g) {
-        plus.push_back(predict(g, 1.0));
-        minus.push_back(predict(g, -1.0));
-        average.push_back(half_sum(plus.back(), minus.back()));
+        auto [p, m] = predict(g);
+        average.push_back(half_sum(p, m));
+        plus.push_back(std::move(p));
+        minus.push_back(std::move(m));
     }
-    const auto all_plus = predict(groups, 1.0), all_minus = predict(groups, -1.0);
+    auto [all_plus, all_minus] = predict(groups);
     return WindowedPredictions{with_jackknife_error(half_sum(all_plus, all_minus), average),
                                with_jackknife_error(all_plus, plus),
                                with_jackknife_error(all_minus, minus)};
