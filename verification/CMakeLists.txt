@@ -57,3 +57,6 @@ foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_
             ${PROJECT_SOURCE_DIR}/golden_data/${case} --skip z --skip z_score ${golden_args_${case}})
   set_tests_properties(golden_seed2_${case} PROPERTIES LABELS long FIXTURES_REQUIRED seed2_${case})
 endforeach()
+
+gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp LIBS gfdr_measure
+  LABELS unit)
