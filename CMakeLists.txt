@@ -38,7 +38,7 @@ enable_testing()
 include(GoogleTest)
 
 # One way to add a GoogleTest executable: its sources, its libraries, its CTest labels
-# (unit, physics, verification, golden, bench, soak).
+# (unit, verification, golden, bench, soak).
 function(gfdr_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

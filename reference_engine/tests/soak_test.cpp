@@ -1,4 +1,4 @@
-// Soak (label soak, on demand: ctest --preset release -L soak, ~5 min): 1e9 events of the
+// Soak (label soak, on demand: ctest --test-dir build/release -L soak, ~5 min): 1e9 events of the
 // paper's r = 0.99 system. No overlap beyond 1e-10 sigma, no NaN, momentum and energy
 // bookkeeping exact to roundoff, P_x = 0 kept, and the clock always advances.
 #include "engine.hpp"

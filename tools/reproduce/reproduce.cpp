@@ -159,8 +159,8 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
 
 // Timings apart from the results, which must not depend on them. A campaign is often run in
 // several sittings (killed, resumed, extended by figures): every completed run is appended, and
-// the events of all the campaign's files are summed, so the cost of what is on disk is known
-// however it was reached.
+// the events of every file the run's figures use are summed, so the cost of what they read is
+// known however it was reached.
 void write_timings(const CampaignOptions& options, const CampaignTotals& totals,
                    const std::vector<int>& figures) {
     const std::string& out = options.out;

@@ -97,7 +97,7 @@ CaseResult r1_equilibrium(const CaseOptions& options) {
     const double kappa_threshold = z_threshold(rate, 1, stationary_realizations - 1);
     result.checks.push_back({"FDR temperature T_FDR: omega S / 2 T_FDR = chi'' over the band [T0]",
                              kappa, kappa_error, 1.0, 0.0, kappa_threshold, false,
-                             "weighted fit of lhs(T0) = (T_FDR/T0) chi''"});
+                             "least-chi2 fit of lhs(T0) = (T_FDR/T0) chi'', errors of both sides"});
     result.checks.push_back(
         band_check("FDR band: omega S / (2 k_B T0) = chi'' (z of chi2 p-value)", band, false));
     // Quick scale resolves T_FDR to ~3%: its power check uses a 15% wrong temperature (full
