@@ -25,8 +25,9 @@ using Clock = std::chrono::steady_clock;
 
 // Far from every realization index: the master trajectory's wall streams.
 constexpr std::uint64_t master_realization = 1'000'000'000'000ULL;
-// Seed offset of the small-step ensembles: streams distinct from the dg/g = relative_step ones.
-constexpr std::uint64_t small_step_seed_offset = 7919;
+// Seed offsets of the small- and large-step ensembles: streams distinct from the dg/g =
+// relative_step ones and from each other.
+constexpr std::uint64_t small_step_seed_offset = 7919, large_step_seed_offset = 104729;
 
 std::string state_path(const std::string& out, const std::string& scene, int group) {
     return scene_folder(out, scene) + "/state_" + std::to_string(group) + ".ckpt";
@@ -282,7 +283,15 @@ std::vector<std::pair<std::string, int>> realization_counts(const SceneNeeds& ne
             {"plus", needs.steps},
             {"minus", needs.steps},
             {"small_plus", needs.small_steps},
-            {"small_minus", needs.small_steps}};
+            {"small_minus", needs.small_steps},
+            {"large_plus", needs.large_steps},
+            {"large_minus", needs.large_steps}};
+}
+
+double step_of(const ScaleSizes& sizes, const std::string& kind) {
+    return kind.starts_with("small_")   ? sizes.small_step
+           : kind.starts_with("large_") ? sizes.large_step
+                                        : sizes.relative_step;
 }
 
 double record_samples(const ScaleSizes& sizes, const std::string& kind) {
@@ -295,10 +304,10 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
     Scene scene = campaign_scene(needs, sizes, seed);
     scene.sample_interval = time_scale / sizes.samples_per_time_scale;
     if (kind == "stationary") return scene;
-    const bool small = kind.starts_with("small_");
-    if (small) scene.seed += small_step_seed_offset;
+    if (kind.starts_with("small_")) scene.seed += small_step_seed_offset;
+    if (kind.starts_with("large_")) scene.seed += large_step_seed_offset;
     const double sign = kind.ends_with("plus") ? 1.0 : -1.0;
-    return verify::stepped_scene(scene, small ? sizes.small_step : sizes.relative_step, sign);
+    return verify::stepped_scene(scene, step_of(sizes, kind), sign);
 }
 
 CampaignTotals run_campaign(const CampaignOptions& options) {

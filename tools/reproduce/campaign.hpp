@@ -49,9 +49,12 @@ std::string realization_path(const std::string& out, const std::string& scene,
                              const std::string& kind, int index);
 BaseState read_base_state(const std::string& out, const std::string& scene);
 
-// The kinds of realization files ("stationary", "plus", "minus", "small_plus", "small_minus")
-// and how many of each these needs.
+// The kinds of realization files ("stationary", "plus", "minus", "small_plus", "small_minus",
+// "large_plus", "large_minus") and how many of each these needs.
 std::vector<std::pair<std::string, int>> realization_counts(const SceneNeeds& needs);
+
+// dg/g of a step kind ("plus", "small_minus", ...; any prefix of one: "", "small_", "large_").
+double step_of(const ScaleSizes& sizes, const std::string& kind);
 
 // Sample intervals recorded by a realization of this kind (after its decorrelation).
 double record_samples(const ScaleSizes& sizes, const std::string& kind);

@@ -238,16 +238,19 @@ analysis::FrequencyGrid response_grid(const SceneData& d) {
     return grid;
 }
 
-verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d, bool small = false) {
+// chi from the step ensemble whose kinds start with `prefix` ("", "large_"; "small_": Fig. 8's,
+// without the scaling relation).
+verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d,
+                                        const std::string& prefix = "") {
     const ScaleSizes& s = campaign.sizes();
-    const std::string prefix = small ? "small_" : "";
-    auto m = verify::reduce_response(d.scene, small ? s.small_step : s.relative_step,
-                                     d.runs[prefix + "plus"], d.runs[prefix + "minus"],
-                                     s.integration * d.base.time_scale, response_grid(d),
-                                     d.stationary.height.mean, campaign.groups(), !small);
+    const bool small = prefix == "small_";
+    const double step = step_of(s, prefix);
+    auto m =
+        verify::reduce_response(d.scene, step, d.runs[prefix + "plus"], d.runs[prefix + "minus"],
+                                s.integration * d.base.time_scale, response_grid(d),
+                                d.stationary.height.mean, campaign.groups(), !small);
     // The +-dg average cancels the first order in dg; dg/g times the half-difference bounds the
     // rest and joins the errors as a systematic.
-    const double step = small ? s.small_step : s.relative_step;
     for (std::size_t j = 0; j < m.response.imag_part.size(); ++j) {
         m.response.imag_error[j] =
             std::hypot(m.response.imag_error[j],
@@ -609,7 +612,7 @@ FigureOutput figure8(Campaign& campaign) {
     FigureOutput f{8, {}, {}};
     SceneData& d = campaign.scene(0.992, 1e-3);
     const auto big = response_of(campaign, d);
-    const auto small = response_of(campaign, d, true);
+    const auto small = response_of(campaign, d, "small_");
     char big_label[64], small_label[64];
     std::snprintf(big_label, sizeof big_label, "dg/g = %g, scaling relation",
                   campaign.sizes().relative_step);
@@ -720,10 +723,11 @@ std::vector<double> half_sum(const std::vector<double>& a, const std::vector<dou
 // None when the stationary records are shorter than the stretched step records (tiny test
 // campaigns).
 std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, SceneData& d,
-                                                        const analysis::FrequencyGrid& grid) {
-    const double dt = d.scene.sample_interval, step = campaign.sizes().relative_step;
+                                                        const analysis::FrequencyGrid& grid,
+                                                        const std::string& prefix) {
+    const double dt = d.scene.sample_interval, step = step_of(campaign.sizes(), prefix);
     const double window = campaign.sizes().integration * d.base.time_scale;
-    const double record = static_cast<double>(d.runs["plus"].front().samples.size()) * dt;
+    const double record = static_cast<double>(d.runs[prefix + "plus"].front().samples.size()) * dt;
     const double tail = record - window;
     const auto lags = static_cast<std::size_t>(std::ceil((1.0 + step) * record / dt)) + 1;
     const auto records = sample_series(d.runs["stationary"], &SystemSample::Z);
@@ -818,9 +822,10 @@ std::string per_sign_text(const std::vector<analysis::FdrScale>& per_sign) {
                   per_sign[0].ratio, per_sign[0].error, per_sign[1].ratio, per_sign[1].error);
     return text;
 }
+// From the step ensemble of `prefix` ("" or "large_").
 FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat,
-                   double high_hat) {
-    const auto m = response_of(campaign, d);
+                   double high_hat, const std::string& prefix = "") {
+    const auto m = response_of(campaign, d, prefix);
     const auto grid = response_grid(d);
     const auto fdr =
         analysis::compare_fdr(d.stationary.spectrum, d.stationary.effective_temperature, m.response,
@@ -840,7 +845,7 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                  std::nullopt,
                  std::nullopt,
                  {}};
-    const auto predictions = windowed_predictions(campaign, d, grid);
+    const auto predictions = windowed_predictions(campaign, d, grid, prefix);
     if (!predictions) return out;
     const double low = low_hat / time_scale, high = high_hat / time_scale;
     const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
@@ -895,6 +900,44 @@ FigureOutput figure10(Campaign& campaign) {
     return f;
 }
 
+// T_FDR / T_eff from the dg/g = large_step ensemble beside the relative_step one: the +-dg
+// average leaves a remainder of order dg^2, so with k = (large / relative)^2 the two give the
+// dg -> 0 value (k T(relative) - T(large)) / (k - 1) (Richardson). Its error adds the two in
+// quadrature as if independent; the stationary records and branch states they share enter both
+// with the same sign, so the true error is smaller.
+void remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutput& f) {
+    const ScaleSizes& s = campaign.sizes();
+    const double r = d.needs.restitution;
+    const FdrPanel large = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "large_");
+    if (!large.scale) return;
+    char step[48];
+    std::snprintf(step, sizeof step, "dg/g = %g", s.large_step);
+    Claim at_large = z_claim(11,
+                             "the FDR's temperature is T_eff at " + std::string(step) +
+                                 ": T_FDR / T_eff near the peak (omega_hat in [1, 4], "
+                                 "window-matched), " +
+                                 label_r(r),
+                             1.0, large.scale->ratio, large.scale->error);
+    at_large.criterion += per_sign_text(large.per_sign);
+    f.claims.push_back(at_large);
+    const double k = (s.large_step / s.relative_step) * (s.large_step / s.relative_step);
+    const double extrapolated = (k * p.scale->ratio - large.scale->ratio) / (k - 1.0);
+    const double error = std::hypot(k * p.scale->error, large.scale->error) / (k - 1.0);
+    char name[160];
+    std::snprintf(name, sizeof name,
+                  "T_FDR / T_eff at dg -> 0 from dg/g = %g and %g (a remainder of order dg^2 "
+                  "removed), ",
+                  s.relative_step, s.large_step);
+    f.claims.push_back(z_claim(11, name + label_r(r), 1.0, extrapolated, error));
+    p.panel["t_fdr_over_t_eff_large_step"] = {
+        {"relative_step", s.large_step},
+        {"ratio", large.scale->ratio},
+        {"error", large.scale->error},
+        {"plus", {{"ratio", large.per_sign[0].ratio}, {"error", large.per_sign[0].error}}},
+        {"minus", {{"ratio", large.per_sign[1].ratio}, {"error", large.per_sign[1].error}}},
+        {"extrapolated", {{"ratio", extrapolated}, {"error", error}}}};
+}
+
 FigureOutput figure11(Campaign& campaign) {
     FigureOutput f{11, {}, {}};
     json panels = json::array();
@@ -907,8 +950,7 @@ FigureOutput figure11(Campaign& campaign) {
         }
         SceneData& d = *found;
         // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
-        const FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
-        panels.push_back(p.panel);
+        FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
         if (p.matched)
             f.claims.push_back(p_claim(11,
                                        "FDR holds near the peak (omega_hat in [1, 4]), " +
@@ -933,6 +975,8 @@ FigureOutput figure11(Campaign& campaign) {
         f.claims.push_back(p_claim(
             11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
             p.band));
+        if (p.scale && d.needs.large_steps > 0) remainder_claims(campaign, d, p, f);
+        panels.push_back(p.panel);
         r_list.push_back(r);
         ratio.push_back(te / t);
         ratio_error.push_back(

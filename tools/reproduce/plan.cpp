@@ -26,6 +26,7 @@ ScaleSizes sizes_for(CampaignScale scale) {
         s.stationary_realizations = 400;
         s.step_realizations = 400;
         s.small_step_realizations = 400;
+        s.large_step_realizations = 400;
     } else if (scale == CampaignScale::tiny) {
         s.particles = 200;
         s.width = 20.0;
@@ -38,6 +39,7 @@ ScaleSizes sizes_for(CampaignScale scale) {
         s.stationary_realizations = 12;
         s.step_realizations = 12;
         s.small_step_realizations = 6;
+        s.large_step_realizations = 6;
     } else {
         // The same N_z = 50 (hence the same Lambda for each r) in a 10x narrower column, with
         // small ensembles and 32 c/g records: every figure and claim in about 30 minutes on
@@ -54,6 +56,7 @@ ScaleSizes sizes_for(CampaignScale scale) {
         s.stationary_realizations = 24;
         s.step_realizations = 24;
         s.small_step_realizations = 24;
+        s.large_step_realizations = 24;
     }
     return s;
 }
@@ -138,6 +141,8 @@ std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<in
             at_least(need(r, 1e-3).stationary, s.stationary_realizations);
             at_least(need(r, 1e-3).steps, s.step_realizations);
         }
+    if (wants(11))
+        at_least(need(remainder_restitution, 1e-3).large_steps, s.large_step_realizations);
     if (wants(10)) {
         at_least(need(1.0, 1e-2).stationary, s.stationary_realizations);
         at_least(need(1.0, 1e-2).steps, s.step_realizations);

@@ -35,6 +35,11 @@ struct ScaleSizes {
     double relative_step = 0.1;
     int small_step_realizations = 0; // per sign, dg/g = small_step (Fig. 8)
     double small_step = 0.01;
+    // Per sign at dg/g = large_step, r = 0.992 only (Fig. 11): with the dg/g = relative_step
+    // estimate it separates the second-order remainder of the +-dg average (4 times larger at
+    // twice the step) from a genuine T_FDR != T_eff.
+    int large_step_realizations = 0;
+    double large_step = 0.2;
     double integration = 12.0, tail = 8.0; // c/g of the step-response window and its tail
 };
 
@@ -47,6 +52,7 @@ struct SceneNeeds {
     int stationary = 0;  // realizations (a prefix of the scene's stationary ensemble)
     int steps = 0;       // per sign at relative_step
     int small_steps = 0; // per sign at small_step
+    int large_steps = 0; // per sign at large_step
 };
 
 // The scenes and ensemble sizes the chosen figures (1..11; empty: all) need.
@@ -59,6 +65,7 @@ Scene campaign_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint
 const std::vector<double>& paper_restitutions();
 const std::vector<double>& fdr_restitutions();
 inline constexpr double fig4_restitution = 0.992;
+inline constexpr double remainder_restitution = 0.992; // the large-step ensemble's scene
 const std::vector<double>& fig4_gravities();
 
 std::string scene_name(double restitution, double gravity);

@@ -46,6 +46,7 @@ std::string provenance_json(const CampaignOptions& options) {
                      {"step_realizations_per_sign", s.step_realizations},
                      {"relative_step", s.relative_step},
                      {"small_step", s.small_step},
+                     {"large_step", s.large_step},
                      {"record_time_scales", static_cast<double>(s.segment_samples * s.segments) /
                                                 s.samples_per_time_scale}};
     return j.dump();
