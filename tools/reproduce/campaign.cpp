@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -181,6 +182,7 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
     return events;
 }
 
+// One file's worth of work: a realization of `kind`, or the scene's master ("master").
 struct Task {
     const SceneNeeds* needs;
     std::string kind;
@@ -315,42 +317,43 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     const ScaleSizes sizes = sizes_for(options.scale);
     const std::vector<SceneNeeds> needs = campaign_needs(options.scale, options.figures);
     CampaignTotals totals;
+    // Expected events of a master trajectory (for the order and the ETA): the r -> 1 columns
+    // cost several times more per c/g.
+    auto master_work = [&](const SceneNeeds& n) {
+        const double time_scales = sizes.equilibration + 2 * sizes.check_window +
+                                   (sizes.groups - 1) * sizes.ladder_spacing;
+        return time_scales * sizes.particles *
+               guessed_events_per_time_scale(n.restitution, n.gravity,
+                                             sizes.particles / sizes.width);
+    };
 
-    std::vector<const SceneNeeds*> bases;
+    // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
+    std::vector<Task> masters, ready, later; // ready: realizations of scenes with a master
     for (const SceneNeeds& n : needs) {
-        if (std::filesystem::exists(base_path(options.out, n.name)))
+        const bool mastered = std::filesystem::exists(base_path(options.out, n.name));
+        if (mastered)
             ++totals.tasks_skipped;
         else
-            bases.push_back(&n);
-    }
-    // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
-    options.barrier();
-    Progress base_progress(options.quiet, "stationary states");
-    run_share(
-        bases, options, base_progress,
-        [&](const SceneNeeds* n) { return run_base_task(*n, sizes, options); },
-        [&](const SceneNeeds*) { return 1.0; });
-    options.barrier();
-
-    std::vector<Task> tasks;
-    for (const SceneNeeds& n : needs) {
-        auto add = [&](const std::string& kind, int count) {
+            masters.push_back({&n, "master", 0});
+        for (const auto& [kind, count] : realization_counts(n))
             for (int i = 0; i < count; ++i) {
-                const std::string path = realization_path(options.out, n.name, kind, i);
                 bool present = false;
                 try {
-                    present = read_realization(path).has_value();
+                    present = read_realization(realization_path(options.out, n.name, kind, i))
+                                  .has_value();
                 } catch (const ConfigError&) {
                     present = false; // a damaged file is run again
                 }
                 if (present)
                     ++totals.tasks_skipped;
                 else
-                    tasks.push_back({&n, kind, i});
+                    (mastered ? ready : later).push_back({&n, kind, i});
             }
-        };
-        for (const auto& [kind, count] : realization_counts(n)) add(kind, count);
     }
+    // Longest master first, so that the last to finish is a short one.
+    std::stable_sort(masters.begin(), masters.end(), [&](const Task& a, const Task& b) {
+        return master_work(*a.needs) > master_work(*b.needs);
+    });
     // Branch states are read once per scene and group, by whichever thread needs one first.
     std::map<std::pair<std::string, int>, EngineState> states;
     std::mutex states_mutex;
@@ -363,40 +366,52 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
                      .first;
         return it->second;
     };
-    options.barrier();
-    Progress progress(options.quiet, "realizations");
-    // A task's expected events: its c/g times its scene's events per c/g on the master
-    // trajectory (the r -> 1 columns cost several times more per c/g).
+    // A realization's expected events: its c/g times its scene's events per c/g on the master
+    // trajectory (read when the master is done).
     std::map<std::string, double> events_per_time_scale;
-    for (const Task& task : tasks)
-        if (!events_per_time_scale.count(task.needs->name)) {
-            const BaseState base = read_base_state(options.out, task.needs->name);
-            events_per_time_scale[task.needs->name] =
-                base.events / std::max(base.master_time / base.time_scale, 1e-300);
-        }
-    auto length = [&](const Task& task) {
+    auto measure_masters = [&](const std::vector<Task>& tasks) {
+        for (const Task& task : tasks)
+            if (!events_per_time_scale.count(task.needs->name)) {
+                const BaseState base = read_base_state(options.out, task.needs->name);
+                events_per_time_scale[task.needs->name] =
+                    base.events / std::max(base.master_time / base.time_scale, 1e-300);
+            }
+    };
+    auto work = [&](const Task& task) {
+        if (task.kind == "master") return master_work(*task.needs);
         const double record = record_samples(sizes, task.kind) / sizes.samples_per_time_scale;
         return (sizes.decorrelation + record) * events_per_time_scale.at(task.needs->name);
     };
-    run_share(
-        tasks, options, progress,
-        [&](const Task& task) {
-            const BaseState base = read_base_state(options.out, task.needs->name);
-            verify::EnsemblePlan plan;
-            plan.scene =
-                realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
-            plan.decorrelation = sizes.decorrelation * base.time_scale;
-            plan.record = plan.scene.sample_interval * record_samples(sizes, task.kind);
-            const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
-            const verify::Realization r = verify::run_realization(plan, state, task.index);
-            write_realization(
-                realization_path(options.out, task.needs->name, task.kind, task.index), r);
-            return static_cast<double>(r.counts_end.events);
-        },
-        length);
+    auto run = [&](const Task& task) {
+        if (task.kind == "master") return run_base_task(*task.needs, sizes, options);
+        const BaseState base = read_base_state(options.out, task.needs->name);
+        verify::EnsemblePlan plan;
+        plan.scene =
+            realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
+        plan.decorrelation = sizes.decorrelation * base.time_scale;
+        plan.record = plan.scene.sample_interval * record_samples(sizes, task.kind);
+        const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
+        const verify::Realization r = verify::run_realization(plan, state, task.index);
+        write_realization(realization_path(options.out, task.needs->name, task.kind, task.index),
+                          r);
+        return static_cast<double>(r.counts_end.events);
+    };
     options.barrier();
-    totals.tasks_run = static_cast<int>(bases.size() + tasks.size());
-    totals.events = base_progress.events() + progress.events();
+    // The masters still to run, with the realizations of the scenes whose master is done filling
+    // the threads a long master would leave idle; then the realizations of the new masters.
+    measure_masters(ready);
+    std::vector<Task> first = masters;
+    first.insert(first.end(), ready.begin(), ready.end());
+    Progress first_progress(options.quiet, masters.empty() ? "realizations"
+                                                           : "stationary states and realizations");
+    run_share(first, options, first_progress, run, work);
+    options.barrier();
+    measure_masters(later);
+    Progress later_progress(options.quiet, "realizations");
+    run_share(later, options, later_progress, run, work);
+    options.barrier();
+    totals.tasks_run = static_cast<int>(first.size() + later.size());
+    totals.events = first_progress.events() + later_progress.events();
     totals.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return totals;
 }

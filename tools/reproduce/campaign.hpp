@@ -1,7 +1,9 @@
 // Running a campaign: per scene one task reaches the stationary state (checked: no drift of
 // K and Z between two windows beyond their block errors) and lays out the branch states along
 // one master trajectory, `ladder_spacing` c/g apart; then every realization is one task that
-// branches from branch state (index % groups). Each task writes one file, atomically, whose
+// branches from branch state (index % groups). Masters still to run go first, the longest
+// first, beside the realizations of scenes whose master is done (a resumed campaign's threads
+// never wait for one long master). Each task writes one file, atomically, whose
 // contents depend only on (scene, seed, index): tasks are spread over MPI ranks (index % ranks)
 // and OpenMP threads in any order, files already present are skipped, so a killed campaign
 // resumes without losing or repeating a realization and gives the same bytes at any thread or

@@ -52,6 +52,16 @@ grep -q "not reduced, ensembles incomplete: figure(s) 8" "$work/masters_interim/
   { echo "the interim report does not name figure 8 as incomplete" >&2; exit 1; }
 echo "report-only: master-only figures reduce beside an incomplete ensemble of the same scene"
 
+# Resumed with masters still to run (Fig. 1's two scenes) and realizations missing from a scene
+# whose master is done (Fig. 10's): they run side by side and come out as when run in order.
+cp -r "$work/one" "$work/mixed"
+rm "$work/mixed/scenes/r1_g0.01/stationary_1.bin" "$work/mixed/scenes/r1_g0.01/plus_2.bin"
+"$reproduce" --scale tiny --figure 10 --figure 1 --no-plots --quiet --threads 2 --out "$work/mixed"
+for f in "$work"/one/scenes/r1_g0.01/*; do cmp "$f" "$work/mixed/${f#"$work"/one/}"; done
+cmp "$work/one/figures/fig10.json" "$work/mixed/figures/fig10.json"
+cmp "$work/masters/figures/fig1.json" "$work/mixed/figures/fig1.json"
+echo "masters beside the realizations of a mastered scene = run in order"
+
 if [ -n "$mpirun" ]; then
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
     "$mpirun" -np 2 --oversubscribe "$reproduce" "${args[@]}" --threads 1 --out "$work/mpi"
