@@ -2,8 +2,9 @@
 // K and Z between two windows beyond their block errors) and lays out the branch states along
 // one master trajectory, `ladder_spacing` c/g apart; then every realization is one task that
 // branches from branch state (index % groups). Masters still to run go first, the longest
-// first, beside the realizations of scenes whose master is done (a resumed campaign's threads
-// never wait for one long master). Each task writes one file, atomically, whose
+// first, beside the realizations of scenes whose master was done when the run began (a resumed
+// campaign's threads work on those while the masters run; the realizations of the new masters
+// follow once all of them are done). Each task writes one file, atomically, whose
 // contents depend only on (scene, seed, index): tasks are spread over MPI ranks (index % ranks)
 // and OpenMP threads in any order, files already present are skipped, so a killed campaign
 // resumes without losing or repeating a realization and gives the same bytes at any thread or

@@ -113,7 +113,19 @@ class Campaign {
                 list.push_back(std::move(*run));
             }
         };
-        for (const auto& [kind, count] : realization_counts(d.needs)) load(kind, count);
+        for (const auto& [kind, count] : realization_counts(d.needs)) {
+            // Only Fig. 11's remainder test reads the large steps: an interim report goes on
+            // without them (the test is left out) rather than holding back the whole scene.
+            if (!kind.starts_with("large_") || !options_.report_only) {
+                load(kind, count);
+                continue;
+            }
+            try {
+                load(kind, count);
+            } catch (const ConfigError&) {
+                d.runs[kind].clear();
+            }
+        }
         if (d.needs.stationary > 0) {
             d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"],
                                                      sizes_.segment_samples, groups());
@@ -239,9 +251,11 @@ analysis::FrequencyGrid response_grid(const SceneData& d) {
 }
 
 // chi from the step ensemble whose kinds start with `prefix` ("", "large_"; "small_": Fig. 8's,
-// without the scaling relation).
+// without the scaling relation). `bound_remainder`: add the bound on what the +-dg average leaves
+// to the errors (not where the remainder is removed otherwise, as by remainder_claims).
 verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d,
-                                        const std::string& prefix = "") {
+                                        const std::string& prefix = "",
+                                        bool bound_remainder = true) {
     const ScaleSizes& s = campaign.sizes();
     const bool small = prefix == "small_";
     const double step = step_of(s, prefix);
@@ -251,7 +265,7 @@ verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d,
                                 d.stationary.height.mean, campaign.groups(), !small);
     // The +-dg average cancels the first order in dg; dg/g times the half-difference bounds the
     // rest and joins the errors as a systematic.
-    for (std::size_t j = 0; j < m.response.imag_part.size(); ++j) {
+    for (std::size_t j = 0; bound_remainder && j < m.response.imag_part.size(); ++j) {
         m.response.imag_error[j] =
             std::hypot(m.response.imag_error[j],
                        step * 0.5 * std::fabs(m.plus.imag_part[j] - m.minus.imag_part[j]));
@@ -822,10 +836,11 @@ std::string per_sign_text(const std::vector<analysis::FdrScale>& per_sign) {
                   per_sign[0].ratio, per_sign[0].error, per_sign[1].ratio, per_sign[1].error);
     return text;
 }
-// From the step ensemble of `prefix` ("" or "large_").
+// From the step ensemble of `prefix` ("" or "large_"), with or without the remainder bound in
+// the errors of chi'' (response_of).
 FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, double low_hat,
-                   double high_hat, const std::string& prefix = "") {
-    const auto m = response_of(campaign, d, prefix);
+                   double high_hat, const std::string& prefix = "", bool bound_remainder = true) {
+    const auto m = response_of(campaign, d, prefix, bound_remainder);
     const auto grid = response_grid(d);
     const auto fdr =
         analysis::compare_fdr(d.stationary.spectrum, d.stationary.effective_temperature, m.response,
@@ -902,14 +917,21 @@ FigureOutput figure10(Campaign& campaign) {
 
 // T_FDR / T_eff from the dg/g = large_step ensemble beside the relative_step one: the +-dg
 // average leaves a remainder of order dg^2, so with k = (large / relative)^2 the two give the
-// dg -> 0 value (k T(relative) - T(large)) / (k - 1) (Richardson). Its error adds the two in
-// quadrature as if independent; the stationary records and branch states they share enter both
-// with the same sign, so the true error is smaller.
+// dg -> 0 value (k T(relative) - T(large)) / (k - 1) (Richardson), from fits without the
+// remainder's bound in the errors of chi'' (the extrapolation removes the remainder itself). Its
+// error adds the two in quadrature as if independent; the stationary records they share enter
+// both with the same sign, so the true error is smaller.
 void remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutput& f) {
     const ScaleSizes& s = campaign.sizes();
     const double r = d.needs.restitution;
+    if (d.runs["large_plus"].empty() || d.runs["large_minus"].empty()) {
+        p.panel["t_fdr_over_t_eff_large_step"] = "pending"; // an interim report's
+        return;
+    }
     const FdrPanel large = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "large_");
-    if (!large.scale) return;
+    const FdrPanel relative_free = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "", false);
+    const FdrPanel large_free = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "large_", false);
+    if (!large.scale || !relative_free.scale || !large_free.scale) return;
     char step[48];
     std::snprintf(step, sizeof step, "dg/g = %g", s.large_step);
     Claim at_large = z_claim(11,
@@ -921,8 +943,10 @@ void remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutpu
     at_large.criterion += per_sign_text(large.per_sign);
     f.claims.push_back(at_large);
     const double k = (s.large_step / s.relative_step) * (s.large_step / s.relative_step);
-    const double extrapolated = (k * p.scale->ratio - large.scale->ratio) / (k - 1.0);
-    const double error = std::hypot(k * p.scale->error, large.scale->error) / (k - 1.0);
+    const double extrapolated =
+        (k * relative_free.scale->ratio - large_free.scale->ratio) / (k - 1.0);
+    const double error =
+        std::hypot(k * relative_free.scale->error, large_free.scale->error) / (k - 1.0);
     char name[160];
     std::snprintf(name, sizeof name,
                   "T_FDR / T_eff at dg -> 0 from dg/g = %g and %g (a remainder of order dg^2 "
@@ -930,7 +954,7 @@ void remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutpu
                   s.relative_step, s.large_step);
     f.claims.push_back(z_claim(11, name + label_r(r), 1.0, extrapolated, error));
     p.panel["t_fdr_over_t_eff_large_step"] = {
-        {"relative_step", s.large_step},
+        {"step", s.large_step},
         {"ratio", large.scale->ratio},
         {"error", large.scale->error},
         {"plus", {{"ratio", large.per_sign[0].ratio}, {"error", large.per_sign[0].error}}},
@@ -975,7 +999,7 @@ FigureOutput figure11(Campaign& campaign) {
         f.claims.push_back(p_claim(
             11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
             p.band));
-        if (p.scale && d.needs.large_steps > 0) remainder_claims(campaign, d, p, f);
+        if (d.needs.large_steps > 0) remainder_claims(campaign, d, p, f);
         panels.push_back(p.panel);
         r_list.push_back(r);
         ratio.push_back(te / t);

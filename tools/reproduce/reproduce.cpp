@@ -47,6 +47,7 @@ std::string provenance_json(const CampaignOptions& options) {
                      {"relative_step", s.relative_step},
                      {"small_step", s.small_step},
                      {"large_step", s.large_step},
+                     {"large_step_realizations_per_sign", s.large_step_realizations},
                      {"record_time_scales", static_cast<double>(s.segment_samples * s.segments) /
                                                 s.samples_per_time_scale}};
     return j.dump();

@@ -62,6 +62,18 @@ cmp "$work/one/figures/fig10.json" "$work/mixed/figures/fig10.json"
 cmp "$work/masters/figures/fig1.json" "$work/mixed/figures/fig1.json"
 echo "masters beside the realizations of a mastered scene = run in order"
 
+# Only Fig. 11's remainder test reads the dg/g = 0.2 steps: with one of them missing, an interim
+# report still reduces Fig. 8 (the same r = 0.992 scene) and Fig. 11 with r = 0.992.
+"$reproduce" --scale tiny --figure 8 --figure 11 --no-plots --quiet --threads 2 --out "$work/large"
+rm "$work/large/scenes/r0.992_g0.001/large_plus_0.bin"
+"$reproduce" --scale tiny --figure 8 --figure 11 --no-plots --quiet --report-only --out "$work/large"
+! grep -q "not reduced" "$work/large/figures/REPORT.md" ||
+  { echo "a missing large step held back a figure" >&2; exit 1; }
+grep -q '"t_fdr_over_t_eff_large_step": "pending"' "$work/large/figures/fig11.json" &&
+  grep -q '"r = 0.992"' "$work/large/figures/fig11.json" ||
+  { echo "fig11.json lacks r = 0.992 or its pending remainder test" >&2; exit 1; }
+echo "report-only: a missing large step leaves out only the remainder test"
+
 if [ -n "$mpirun" ]; then
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
     "$mpirun" -np 2 --oversubscribe "$reproduce" "${args[@]}" --threads 1 --out "$work/mpi"
