@@ -114,7 +114,10 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
     Scene master = campaign_scene(needs, sizes, options.seed);
     master.realization = master_realization;
     double events = 0.0;
-    if (!std::filesystem::exists(check_path(options.out, needs.name))) {
+    // Without its first branch state (a folder rebuilt from kept files) the check is run again:
+    // it gives the same bytes.
+    if (!std::filesystem::exists(check_path(options.out, needs.name)) ||
+        !std::filesystem::exists(state_path(options.out, needs.name, 0))) {
         Engine engine(master);
         double time_scale = guessed_time_scale(master);
         engine.advance_to(sizes.equilibration * time_scale);
@@ -180,6 +183,30 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
     base["events"] = master_events;
     write_json(base_path(options.out, needs.name), base);
     return events;
+}
+
+// The master's files are all there: base.json, every branch state and rung (a folder rebuilt
+// from golden_data holds base.json alone).
+bool master_complete(const std::string& out, const std::string& scene, int groups) {
+    if (!std::filesystem::exists(base_path(out, scene))) return false;
+    for (int group = 0; group < groups; ++group)
+        if (!std::filesystem::exists(state_path(out, scene, group)) ||
+            (group > 0 && !std::filesystem::exists(realization_path(out, scene, "rung", group))))
+            return false;
+    return true;
+}
+
+// The scenes some requested figure other than Fig. 11 needs.
+std::vector<std::string> needed_beside_fig11(const CampaignOptions& options) {
+    std::vector<int> others;
+    for (int figure = 1; figure <= 10; ++figure)
+        if (options.figures.empty() || std::find(options.figures.begin(), options.figures.end(),
+                                                 figure) != options.figures.end())
+            others.push_back(figure);
+    std::vector<std::string> names;
+    if (!others.empty())
+        for (const SceneNeeds& n : campaign_needs(options.scale, others)) names.push_back(n.name);
+    return names;
 }
 
 // One file's worth of work: a realization of `kind`, or the scene's master ("master").
@@ -280,6 +307,36 @@ BaseState read_base_state(const std::string& out, const std::string& scene) {
     return b;
 }
 
+std::string fig11_result_path(const std::string& out, const std::string& scene) {
+    return scene_folder(out, scene) + "/fig11.json";
+}
+
+nlohmann::json realization_counts_json(const SceneNeeds& needs) {
+    nlohmann::json counts = nlohmann::json::object();
+    for (const auto& [kind, count] : realization_counts(needs))
+        if (count > 0) counts[kind] = count;
+    return counts;
+}
+
+std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
+                                                const SceneNeeds& needs) {
+    const std::string path = fig11_result_path(options.out, needs.name);
+    std::ifstream in(path);
+    if (!in) return std::nullopt;
+    const auto result = nlohmann::json::parse(in, nullptr, false);
+    if (!result.is_object() || !result.contains("panel") || !result.contains("claims"))
+        throw ConfigError(path + ": not a Fig. 11 result (no panel or claims)");
+    if (result.value("scale", "") != to_string(options.scale) ||
+        result.value("seed", std::uint64_t{0}) != options.seed)
+        throw ConfigError(path + ": reduced at scale " + result.value("scale", "?") + ", seed " +
+                          std::to_string(result.value("seed", std::uint64_t{0})) +
+                          "; this campaign is " + to_string(options.scale) + ", seed " +
+                          std::to_string(options.seed));
+    if (result.value("realizations", nlohmann::json()) != realization_counts_json(needs))
+        return std::nullopt; // other ensemble sizes: reduced again from the files
+    return result;
+}
+
 std::vector<std::pair<std::string, int>> realization_counts(const SceneNeeds& needs) {
     return {{"stationary", needs.stationary},
             {"plus", needs.steps},
@@ -329,8 +386,14 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
 
     // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
     std::vector<Task> masters, ready, later; // ready: realizations of scenes with a master
+    const std::vector<std::string> beside_fig11 = needed_beside_fig11(options);
     for (const SceneNeeds& n : needs) {
-        const bool mastered = std::filesystem::exists(base_path(options.out, n.name));
+        if (std::find(beside_fig11.begin(), beside_fig11.end(), n.name) == beside_fig11.end() &&
+            read_fig11_result(options, n)) {
+            ++totals.tasks_skipped; // its result is kept
+            continue;
+        }
+        const bool mastered = master_complete(options.out, n.name, sizes.groups);
         if (mastered)
             ++totals.tasks_skipped;
         else

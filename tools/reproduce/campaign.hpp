@@ -15,7 +15,10 @@
 
 #include "ensemble.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -65,6 +68,19 @@ double record_samples(const ScaleSizes& sizes, const std::string& kind);
 // The scene of a realization kind with its sample interval set from the base state.
 Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed,
                         const std::string& kind, double time_scale);
+
+// Fig. 11's result for one scene (its panel, claims and T_eff / T), written to the scene's folder
+// when its ensembles are reduced complete. It is small, where the realization files it comes
+// from are ~45 MB per scene at paper scale: kept in golden_data, it lets a campaign that lost
+// its folder (a replaced machine) go on with the other scenes. A scene that no requested figure
+// but Fig. 11 needs, and whose result is kept, is not run again.
+std::string fig11_result_path(const std::string& out, const std::string& scene);
+// The kept result of these needs, or nullopt if there is none or it was reduced from other
+// ensemble sizes; throws ConfigError if it belongs to another scale or seed.
+std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
+                                                const SceneNeeds& needs);
+// The realization counts by kind, as a kept result records them.
+nlohmann::json realization_counts_json(const SceneNeeds& needs);
 
 struct CampaignTotals {
     double events = 0.0, wall_seconds = 0.0;

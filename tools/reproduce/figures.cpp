@@ -6,6 +6,7 @@
 #include "langevin_closed_form.hpp"
 #include "langevin_fit.hpp"
 #include "realization_file.hpp"
+#include "run_info.hpp"
 #include "scaling.hpp"
 #include "statistics.hpp"
 #include "velocity_distribution.hpp"
@@ -50,6 +51,7 @@ struct SceneData {
     double c = 0.0;        // thermal velocity
     MeanError com_kinetic; // K_COMz = T_eff / 2
     bool ensembles_loaded = false;
+    bool ensembles_complete = false; // every realization present (report-only may do without)
 };
 
 class Campaign {
@@ -113,6 +115,7 @@ class Campaign {
                 list.push_back(std::move(*run));
             }
         };
+        bool complete = true;
         for (const auto& [kind, count] : realization_counts(d.needs)) {
             // Only Fig. 11's remainder test reads the large steps: an interim report goes on
             // without them (the test is left out) rather than holding back the whole scene.
@@ -124,6 +127,7 @@ class Campaign {
                 load(kind, count);
             } catch (const ConfigError&) {
                 d.runs[kind].clear();
+                complete = false;
             }
         }
         if (d.needs.stationary > 0) {
@@ -134,16 +138,12 @@ class Campaign {
                              0.5 * d.stationary.temperature.error};
         }
         d.ensembles_loaded = true;
+        d.ensembles_complete = complete;
         return d;
     }
-    // The scene, or nullptr if a report-only reduction finds its ensembles incomplete.
-    SceneData* scene_if_complete(double r, double g) {
-        if (!options_.report_only) return &scene(r, g);
-        try {
-            return &scene(r, g);
-        } catch (const ConfigError&) {
-            return nullptr;
-        }
+    // The Fig. 11 result kept in the scene's folder (campaign.hpp), if any.
+    std::optional<nlohmann::json> kept_fig11_result(double r, double g) const {
+        return read_fig11_result(options_, needs_.at(scene_name(r, g)));
     }
     std::size_t groups() const { return static_cast<std::size_t>(sizes_.groups); }
     double monolayers() const { return sizes_.particles / sizes_.width; }
@@ -277,7 +277,7 @@ verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d,
 }
 
 FigureOutput figure1(Campaign& campaign) {
-    FigureOutput f{1, {}, {}};
+    FigureOutput f{1, {}, {}, {}};
     json panels = json::array();
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.master(r, 1e-3);
@@ -324,7 +324,7 @@ FigureOutput figure1(Campaign& campaign) {
 }
 
 FigureOutput figure2(Campaign& campaign) {
-    FigureOutput f{2, {}, {}};
+    FigureOutput f{2, {}, {}, {}};
     std::vector<double> lambda, k, ke, kc, kce;
     for (double r : paper_restitutions()) {
         SceneData& d = campaign.master(r, 1e-3);
@@ -409,7 +409,7 @@ FigureOutput figure2(Campaign& campaign) {
 }
 
 FigureOutput figure3(Campaign& campaign) {
-    FigureOutput f{3, {}, {}};
+    FigureOutput f{3, {}, {}, {}};
     std::vector<double> k, z, ze, kfit, zfit, zfit_err;
     for (double r : fdr_restitutions()) {
         SceneData& d = campaign.master(r, 1e-3);
@@ -445,7 +445,7 @@ FigureOutput figure3(Campaign& campaign) {
 }
 
 FigureOutput figure4(Campaign& campaign) {
-    FigureOutput f{4, {}, {}};
+    FigureOutput f{4, {}, {}, {}};
     std::vector<double> g, k, ke, log_g, log_k, log_e;
     for (double gravity : fig4_gravities()) {
         SceneData& d = campaign.master(fig4_restitution, gravity);
@@ -471,7 +471,7 @@ FigureOutput figure4(Campaign& campaign) {
 }
 
 FigureOutput figure5(Campaign& campaign) {
-    FigureOutput f{5, {}, {}};
+    FigureOutput f{5, {}, {}, {}};
     json list = json::array();
     std::vector<double> c, gauss;
     for (double r : fdr_restitutions()) {
@@ -532,7 +532,7 @@ bool fits_the_paper_band(double r) {
 }
 
 FigureOutput figure6(Campaign& campaign) {
-    FigureOutput f{6, {}, {}};
+    FigureOutput f{6, {}, {}, {}};
     json raw = json::array(), scaled = json::array();
     std::vector<double> fit_w, fit_s, fit_e;
     for (double r : fdr_restitutions()) {
@@ -568,7 +568,7 @@ FigureOutput figure6(Campaign& campaign) {
 }
 
 FigureOutput figure7(Campaign& campaign) {
-    FigureOutput f{7, {}, {}};
+    FigureOutput f{7, {}, {}, {}};
     json panels = json::array();
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.scene(r, 1e-3);
@@ -623,7 +623,7 @@ json response_series(const std::string& label, const analysis::FrequencyResponse
 }
 
 FigureOutput figure8(Campaign& campaign) {
-    FigureOutput f{8, {}, {}};
+    FigureOutput f{8, {}, {}, {}};
     SceneData& d = campaign.scene(0.992, 1e-3);
     const auto big = response_of(campaign, d);
     const auto small = response_of(campaign, d, "small_");
@@ -662,7 +662,7 @@ FigureOutput figure8(Campaign& campaign) {
 }
 
 FigureOutput figure9(Campaign& campaign) {
-    FigureOutput f{9, {}, {}};
+    FigureOutput f{9, {}, {}, {}};
     json real = json::array(), imag = json::array();
     std::vector<double> w, re, ree, im, ime;
     for (double r : fdr_restitutions()) {
@@ -888,7 +888,7 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
 }
 
 FigureOutput figure10(Campaign& campaign) {
-    FigureOutput f{10, {}, {}};
+    FigureOutput f{10, {}, {}, {}};
     SceneData& d = campaign.scene(1.0, 1e-2);
     const FdrPanel p = fdr_panel(campaign, d, "r = 1, g = 1e-2", 0.0, 8.0);
     if (p.matched)
@@ -962,60 +962,96 @@ void remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutpu
         {"extrapolated", {{"ratio", extrapolated}, {"error", error}}}};
 }
 
+// Fig. 11's result for one restitution (what the figure and the report take from its scene),
+// with what it was reduced from: the file kept in the scene's folder (fig11_result_path).
+json fig11_result(Campaign& campaign, SceneData& d) {
+    const double r = d.needs.restitution;
+    FigureOutput f{11, {}, {}, {}};
+    // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
+    FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
+    if (p.matched)
+        f.claims.push_back(p_claim(11,
+                                   "FDR holds near the peak (omega_hat in [1, 4]), " + label_r(r) +
+                                       ", chi'' against the FDR through the response window",
+                                   *p.matched));
+    const double t = d.stationary.kinetic.mean, te = d.stationary.temperature.mean;
+    if (p.scale) {
+        // The same fit read with the granular temperature T = K instead of T_eff: the FDR the
+        // paper rejects would need T_FDR / T = 1.
+        Claim c = z_claim(11,
+                          "the FDR's temperature is T_eff: T_FDR / T_eff near the peak "
+                          "(omega_hat in [1, 4], window-matched), " +
+                              label_r(r),
+                          1.0, p.scale->ratio, p.scale->error);
+        char text[96];
+        std::snprintf(text, sizeof text, "; with T = K instead: T_FDR / T = %.3g +- %.2g",
+                      p.scale->ratio * te / t, p.scale->error * te / t);
+        c.criterion += text + per_sign_text(p.per_sign);
+        f.claims.push_back(c);
+    }
+    f.claims.push_back(p_claim(
+        11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
+        p.band));
+    if (d.needs.large_steps > 0) remainder_claims(campaign, d, p, f);
+    const double ratio = te / t;
+    const double ratio_error =
+        ratio * std::hypot(d.stationary.temperature.error / te, d.stationary.kinetic.error / t);
+    if (r <= 0.996)
+        f.claims.push_back({11, "T_eff > 3 T for r <= 0.996, " + label_r(r), "> 3", ratio,
+                            ratio_error, ratio > 3.0, "T_eff / T above 3"});
+    json claims = json::array();
+    for (const Claim& c : f.claims) claims.push_back(to_json(c));
+    double events = 0.0;
+    for (const auto& [kind, count] : realization_counts(d.needs))
+        for (const Realization& run : d.runs[kind])
+            events += static_cast<double>(run.counts_end.events);
+    return {{"scene", d.needs.name},
+            {"scale", to_string(campaign.options().scale)},
+            {"seed", campaign.options().seed},
+            {"version", version_string()},
+            {"realizations", realization_counts_json(d.needs)},
+            {"events", events},
+            {"restitution", r},
+            {"panel", p.panel},
+            {"claims", claims},
+            {"t_eff_over_t", {{"ratio", ratio}, {"error", ratio_error}}}};
+}
+
 FigureOutput figure11(Campaign& campaign) {
-    FigureOutput f{11, {}, {}};
+    FigureOutput f{11, {}, {}, {}};
     json panels = json::array();
-    std::vector<double> r_list, ratio, ratio_error, pending;
+    std::vector<double> r_list, ratio, ratio_error, pending, from_kept;
     for (double r : fdr_restitutions()) {
-        SceneData* found = campaign.scene_if_complete(r, 1e-3);
-        if (!found) {
+        // From the realizations if they are all there, else from the result kept in the
+        // scene's folder (both give the same bytes: the kept one is this function's output).
+        std::optional<json> result;
+        try {
+            SceneData& d = campaign.scene(r, 1e-3);
+            result = fig11_result(campaign, d);
+            if (d.ensembles_complete)
+                f.kept.emplace_back(fig11_result_path(campaign.options().out, d.needs.name),
+                                    *result);
+        } catch (const ConfigError&) {
+            result = campaign.kept_fig11_result(r, 1e-3);
+            if (!result && !campaign.options().report_only) throw;
+            if (result) from_kept.push_back(r);
+        }
+        if (!result) {
             pending.push_back(r);
             continue;
         }
-        SceneData& d = *found;
-        // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
-        FdrPanel p = fdr_panel(campaign, d, label_r(r), 1.0, 4.0);
-        if (p.matched)
-            f.claims.push_back(p_claim(11,
-                                       "FDR holds near the peak (omega_hat in [1, 4]), " +
-                                           label_r(r) +
-                                           ", chi'' against the FDR through the response window",
-                                       *p.matched));
-        const double t = d.stationary.kinetic.mean, te = d.stationary.temperature.mean;
-        if (p.scale) {
-            // The same fit read with the granular temperature T = K instead of T_eff: the FDR
-            // the paper rejects would need T_FDR / T = 1.
-            Claim c = z_claim(11,
-                              "the FDR's temperature is T_eff: T_FDR / T_eff near the peak "
-                              "(omega_hat in [1, 4], window-matched), " +
-                                  label_r(r),
-                              1.0, p.scale->ratio, p.scale->error);
-            char text[96];
-            std::snprintf(text, sizeof text, "; with T = K instead: T_FDR / T = %.3g +- %.2g",
-                          p.scale->ratio * te / t, p.scale->error * te / t);
-            c.criterion += text + per_sign_text(p.per_sign);
-            f.claims.push_back(c);
-        }
-        f.claims.push_back(p_claim(
-            11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
-            p.band));
-        if (d.needs.large_steps > 0) remainder_claims(campaign, d, p, f);
-        panels.push_back(p.panel);
+        for (const json& c : result->at("claims")) f.claims.push_back(claim_from_json(c));
+        panels.push_back(result->at("panel"));
         r_list.push_back(r);
-        ratio.push_back(te / t);
-        ratio_error.push_back(
-            te / t *
-            std::hypot(d.stationary.temperature.error / te, d.stationary.kinetic.error / t));
-        if (r <= 0.996)
-            f.claims.push_back({11, "T_eff > 3 T for r <= 0.996, " + label_r(r), "> 3",
-                                ratio.back(), ratio_error.back(), ratio.back() > 3.0,
-                                "T_eff / T above 3"});
+        ratio.push_back(result->at("t_eff_over_t").at("ratio"));
+        ratio_error.push_back(result->at("t_eff_over_t").at("error"));
     }
     panels.push_back(
         panel("T_eff / T", "r", "T_eff / T",
               json::array({series("T_eff / T", "points", r_list, ratio, ratio_error)})));
     if (r_list.empty()) throw ConfigError("figure 11: no restitution has complete ensembles");
     f.data = {{"title", "FDR for r = 0.999 ... 0.99 (g = 1e-3)"}, {"panels", panels}};
+    if (!from_kept.empty()) f.data["from_kept_results"] = from_kept;
     if (!pending.empty()) {
         std::string list;
         for (double r : pending) list += (list.empty() ? "" : ", ") + label_r(r);
@@ -1026,6 +1062,16 @@ FigureOutput figure11(Campaign& campaign) {
 }
 
 } // namespace
+
+nlohmann::json to_json(const Claim& c) {
+    return {{"figure", c.figure}, {"claim", c.claim}, {"paper", c.paper},        {"ours", c.ours},
+            {"error", c.error},   {"agree", c.agree}, {"criterion", c.criterion}};
+}
+
+Claim claim_from_json(const nlohmann::json& j) {
+    return {j.at("figure"), j.at("claim"), j.at("paper"),    j.at("ours"),
+            j.at("error"),  j.at("agree"), j.at("criterion")};
+}
 
 std::vector<FigureOutput> reduce_figures(const CampaignOptions& options) {
     Campaign campaign(options);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gfdr::reproduce {
@@ -21,10 +22,15 @@ struct Claim {
     std::string criterion; // how agreement was decided
 };
 
+nlohmann::json to_json(const Claim& claim);
+Claim claim_from_json(const nlohmann::json& json);
+
 struct FigureOutput {
     int figure = 0;
     nlohmann::json data;
     std::vector<Claim> claims;
+    // Per-scene results to keep beside the realizations (path, contents): Fig. 11's.
+    std::vector<std::pair<std::string, nlohmann::json>> kept;
 };
 
 // Figures 1..11 (empty: all) from the campaign in options.out.

@@ -58,15 +58,23 @@ double campaign_events(const CampaignOptions& options) {
     double events = 0.0;
     for (const SceneNeeds& n : campaign_needs(options.scale, options.figures)) {
         events += read_base_state(options.out, n.name).events;
+        double files = 0.0;
+        bool all_there = true;
         for (const auto& [kind, count] : realization_counts(n))
             for (int i = 0; i < count; ++i)
                 if (const auto r = read_realization(realization_path(options.out, n.name, kind, i)))
-                    events += static_cast<double>(r->counts_end.events);
+                    files += static_cast<double>(r->counts_end.events);
+                else
+                    all_there = false;
+        // A scene whose realizations are gone counts those its kept result was reduced from.
+        const auto kept = all_there ? std::nullopt : read_fig11_result(options, n);
+        events += kept ? kept->at("events").get<double>() : files;
     }
     return events;
 }
 
-std::string report(const CampaignOptions& options, const std::vector<FigureOutput>& figures) {
+std::string report(const CampaignOptions& options, const std::vector<FigureOutput>& figures,
+                   const std::vector<FigureOutput>& earlier) {
     std::ostringstream md;
     const ScaleSizes s = sizes_for(options.scale);
     md << "# Reproduction of Wakou & Isobe: " << to_string(options.scale) << " scale\n\n";
@@ -110,6 +118,21 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
             ++total;
         }
     md << "\n" << agree << " of " << total << " claims agree.\n\n";
+    for (const FigureOutput& f : earlier) {
+        const auto& provenance = f.data.value("provenance", nlohmann::json::object());
+        md << "Figure " << f.figure
+           << ": kept as an earlier reduction of this folder wrote it (version "
+           << provenance.value("version", std::string("?"))
+           << "; --keep-earlier: its realizations are not in the folder now).\n\n";
+    }
+    for (const FigureOutput& f : figures)
+        if (f.data.contains("from_kept_results")) {
+            md << "Figure " << f.figure << ": r =";
+            for (const auto& r : f.data["from_kept_results"]) md << " " << r.get<double>();
+            md << " from the results kept in their scene folders (scenes/*/fig11.json, each with "
+                  "the version that reduced it; their realization files are not in this "
+                  "folder).\n\n";
+        }
     if (options.report_only) {
         // An interim report: say what it leaves out.
         std::string missing;
@@ -192,36 +215,70 @@ void write_timings(const CampaignOptions& options, const CampaignTotals& totals,
     write_file_atomically(out + "/timings.json", timings.dump(1) + "\n");
 }
 
+// The requested figures that `reduced` lacks but the folder's figures/ holds from an earlier
+// reduction: their figN.json as written then and their claims from the earlier claims.json.
+std::vector<FigureOutput> earlier_figures(const CampaignOptions& options,
+                                          const std::vector<FigureOutput>& reduced) {
+    std::vector<FigureOutput> earlier;
+    std::ifstream claims_in(options.out + "/figures/claims.json");
+    if (!claims_in) return earlier;
+    const auto claims = nlohmann::json::parse(claims_in, nullptr, false);
+    for (int figure = 1; figure <= 11; ++figure) {
+        const auto& wanted = options.figures;
+        if ((!wanted.empty() && std::find(wanted.begin(), wanted.end(), figure) == wanted.end()) ||
+            std::any_of(reduced.begin(), reduced.end(),
+                        [&](const FigureOutput& f) { return f.figure == figure; }))
+            continue;
+        std::ifstream in(options.out + "/figures/fig" + std::to_string(figure) + ".json");
+        if (!in) continue;
+        FigureOutput f;
+        f.figure = figure;
+        f.data = nlohmann::json::parse(in, nullptr, false);
+        if (!f.data.is_object() || !claims.is_array())
+            throw ConfigError(options.out + "/figures: fig" + std::to_string(figure) +
+                              ".json or claims.json is not valid JSON");
+        for (const auto& c : claims)
+            if (c.at("figure") == figure) f.claims.push_back(claim_from_json(c));
+        earlier.push_back(std::move(f));
+    }
+    return earlier;
+}
+
 // The figures, claims, report and plots of what the folder holds; after a run that computed
-// something (`totals`) also its timings.
+// something (`totals`) also its timings. `keep_earlier`: requested figures that cannot be
+// reduced keep what an earlier reduction of the folder wrote (REPORT.md says so).
 int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
-                  const std::vector<int>& figures, bool no_plots) {
+                  const std::vector<int>& figures, bool no_plots, bool keep_earlier = false) {
     const std::string& out = options.out;
     const auto outputs = reduce_figures(options);
-    if (outputs.empty()) throw ConfigError(out + ": no requested figure has complete ensembles");
+    const auto earlier =
+        keep_earlier ? earlier_figures(options, outputs) : std::vector<FigureOutput>{};
+    if (outputs.empty() && earlier.empty())
+        throw ConfigError(out + ": no requested figure has complete ensembles");
     std::error_code error;
     std::filesystem::create_directories(out + "/figures", error);
     if (error)
         throw ConfigError(out + "/figures: cannot create the output folder (" + error.message() +
                           ")");
     const std::string provenance = provenance_json(options);
-    nlohmann::json claims = nlohmann::json::array();
     for (const FigureOutput& f : outputs) {
         nlohmann::json data = f.data;
         data["provenance"] = nlohmann::json::parse(provenance);
         write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
                               data.dump(1) + "\n");
-        for (const Claim& c : f.claims)
-            claims.push_back({{"figure", c.figure},
-                              {"claim", c.claim},
-                              {"paper", c.paper},
-                              {"ours", c.ours},
-                              {"error", c.error},
-                              {"agree", c.agree},
-                              {"criterion", c.criterion}});
+        for (const auto& [path, result] : f.kept)
+            write_file_atomically(path, result.dump(1) + "\n");
     }
+    std::vector<FigureOutput> all = outputs;
+    all.insert(all.end(), earlier.begin(), earlier.end());
+    std::stable_sort(all.begin(), all.end(), [](const FigureOutput& a, const FigureOutput& b) {
+        return a.figure < b.figure;
+    });
+    nlohmann::json claims = nlohmann::json::array();
+    for (const FigureOutput& f : all)
+        for (const Claim& c : f.claims) claims.push_back(to_json(c));
     write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
-    write_file_atomically(out + "/figures/REPORT.md", report(options, outputs));
+    write_file_atomically(out + "/figures/REPORT.md", report(options, all, earlier));
     if (totals) write_timings(options, *totals, figures);
     if (!no_plots) {
         const std::string command = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
@@ -254,12 +311,16 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     app.add_option("--threads", options.threads, "OpenMP threads per process")
         ->check(CLI::Range(1, 1024));
     app.add_option("--seed", options.seed, "seed of every stream");
-    bool no_plots = false;
+    bool no_plots = false, keep_earlier = false;
     app.add_flag("--quiet", options.quiet, "no progress on stderr");
     app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
     app.add_flag("--report-only", options.report_only,
                  "run nothing: reduce the realizations present (an interim report; figures with "
                  "incomplete ensembles are left out, Fig. 11 keeps the complete restitutions)");
+    app.add_flag("--keep-earlier", keep_earlier,
+                 "with --report-only: a requested figure that cannot be reduced keeps the "
+                 "figN.json and claims an earlier reduction wrote into the folder (REPORT.md "
+                 "names it)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -298,8 +359,9 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
             throw ConfigError("--report-only: " + stamp_path + " is missing (no campaign in " +
                               out + ")");
         if (rank != 0) return 0;
-        return write_outputs(options, nullptr, figures, no_plots);
+        return write_outputs(options, nullptr, figures, no_plots, keep_earlier);
     }
+    if (keep_earlier) throw ConfigError("--keep-earlier: only with --report-only");
     barrier();
     if (rank == 0) {
         write_file_atomically(stamp_path, stamp.dump() + "\n");
