@@ -311,16 +311,18 @@ std::string fig11_result_path(const std::string& out, const std::string& scene) 
     return scene_folder(out, scene) + "/fig11.json";
 }
 
-nlohmann::json realization_counts_json(const SceneNeeds& needs) {
+nlohmann::json fig11_counts_json(CampaignScale scale, const std::string& scene) {
     nlohmann::json counts = nlohmann::json::object();
-    for (const auto& [kind, count] : realization_counts(needs))
-        if (count > 0) counts[kind] = count;
+    for (const SceneNeeds& n : campaign_needs(scale, {11}))
+        if (n.name == scene)
+            for (const auto& [kind, count] : realization_counts(n))
+                if (count > 0) counts[kind] = count;
     return counts;
 }
 
 std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
-                                                const SceneNeeds& needs) {
-    const std::string path = fig11_result_path(options.out, needs.name);
+                                                const std::string& scene) {
+    const std::string path = fig11_result_path(options.out, scene);
     std::ifstream in(path);
     if (!in) return std::nullopt;
     const auto result = nlohmann::json::parse(in, nullptr, false);
@@ -332,7 +334,7 @@ std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
                           std::to_string(result.value("seed", std::uint64_t{0})) +
                           "; this campaign is " + to_string(options.scale) + ", seed " +
                           std::to_string(options.seed));
-    if (result.value("realizations", nlohmann::json()) != realization_counts_json(needs))
+    if (result.value("realizations", nlohmann::json()) != fig11_counts_json(options.scale, scene))
         return std::nullopt; // other ensemble sizes: reduced again from the files
     return result;
 }
@@ -389,7 +391,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     const std::vector<std::string> beside_fig11 = needed_beside_fig11(options);
     for (const SceneNeeds& n : needs) {
         if (std::find(beside_fig11.begin(), beside_fig11.end(), n.name) == beside_fig11.end() &&
-            read_fig11_result(options, n)) {
+            read_fig11_result(options, n.name)) {
             ++totals.tasks_skipped; // its result is kept
             continue;
         }

@@ -75,12 +75,13 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
 // its folder (a replaced machine) go on with the other scenes. A scene that no requested figure
 // but Fig. 11 needs, and whose result is kept, is not run again.
 std::string fig11_result_path(const std::string& out, const std::string& scene);
-// The kept result of these needs, or nullopt if there is none or it was reduced from other
-// ensemble sizes; throws ConfigError if it belongs to another scale or seed.
+// The scene's kept result, or nullopt if there is none or it was reduced from other ensemble
+// sizes than Fig. 11 now needs; throws ConfigError if it belongs to another scale or seed.
 std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
-                                                const SceneNeeds& needs);
-// The realization counts by kind, as a kept result records them.
-nlohmann::json realization_counts_json(const SceneNeeds& needs);
+                                                const std::string& scene);
+// What Fig. 11 reads of the scene (realization counts by kind), as a kept result records it:
+// not what other figures of the campaign need of the same scene.
+nlohmann::json fig11_counts_json(CampaignScale scale, const std::string& scene);
 
 struct CampaignTotals {
     double events = 0.0, wall_seconds = 0.0;

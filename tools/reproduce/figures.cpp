@@ -39,6 +39,15 @@ constexpr double agree_p = 1e-3; // a chi^2 p-value above this: consistent
 constexpr double lambda_density_inversion =
     1.06569; // Lambda_c of Bromberg et al. (paper, Sec. IV A)
 
+// A prediction of chi'' per bin with its delete-one-group jackknife.
+struct WindowedPrediction {
+    std::vector<double> value, error;
+    std::vector<std::vector<double>> replicates; // delete-one-group jackknife
+};
+struct WindowedPredictions {
+    WindowedPrediction average, plus, minus;
+};
+
 struct SceneData {
     SceneNeeds needs;
     BaseState base;
@@ -51,7 +60,8 @@ struct SceneData {
     double c = 0.0;        // thermal velocity
     MeanError com_kinetic; // K_COMz = T_eff / 2
     bool ensembles_loaded = false;
-    bool ensembles_complete = false; // every realization present (report-only may do without)
+    // The FDR's chi'' through each step ensemble's window (by kind prefix), computed once.
+    std::map<std::string, std::optional<WindowedPredictions>> predictions;
 };
 
 class Campaign {
@@ -100,50 +110,41 @@ class Campaign {
         d.block_height = verify::mean_error(z);
         return data_.emplace(name, std::move(d)).first->second;
     }
-    // The master and every realization the campaign's figures need of this scene.
+    // The master and the stationary realizations, reduced (the step ensembles load on demand:
+    // runs()).
     SceneData& scene(double r, double g) {
         SceneData& d = master(r, g);
         if (d.ensembles_loaded) return d;
-        const std::string name = scene_name(r, g);
-        auto load = [&](const std::string& kind, int count) {
-            auto& list = d.runs[kind];
-            list.clear(); // a load that threw part-way (report-only) starts afresh
-            for (int i = 0; i < count; ++i) {
-                auto run = read_realization(realization_path(options_.out, name, kind, i));
-                if (!run)
-                    throw ConfigError(realization_path(options_.out, name, kind, i) + ": missing");
-                list.push_back(std::move(*run));
-            }
-        };
-        bool complete = true;
-        for (const auto& [kind, count] : realization_counts(d.needs)) {
-            // Only Fig. 11's remainder test reads the large steps: an interim report goes on
-            // without them (the test is left out) rather than holding back the whole scene.
-            if (!kind.starts_with("large_") || !options_.report_only) {
-                load(kind, count);
-                continue;
-            }
-            try {
-                load(kind, count);
-            } catch (const ConfigError&) {
-                d.runs[kind].clear();
-                complete = false;
-            }
-        }
         if (d.needs.stationary > 0) {
-            d.stationary = verify::reduce_stationary(d.scene, d.runs["stationary"],
+            d.stationary = verify::reduce_stationary(d.scene, runs(d, "stationary"),
                                                      sizes_.segment_samples, groups());
             d.c = analysis::thermal_velocity(d.stationary.kinetic.mean);
             d.com_kinetic = {0.5 * d.stationary.temperature.mean,
                              0.5 * d.stationary.temperature.error};
         }
         d.ensembles_loaded = true;
-        d.ensembles_complete = complete;
         return d;
+    }
+    // The scene's realizations of `kind`, read when a figure first asks for them; throws
+    // ConfigError if one is missing (an interim report then leaves out what needed them).
+    const std::vector<Realization>& runs(SceneData& d, const std::string& kind) {
+        auto found = d.runs.find(kind);
+        if (found != d.runs.end()) return found->second;
+        int count = 0;
+        for (const auto& [k, n] : realization_counts(d.needs))
+            if (k == kind) count = n;
+        std::vector<Realization> list;
+        for (int i = 0; i < count; ++i) {
+            const std::string path = realization_path(options_.out, d.needs.name, kind, i);
+            auto run = read_realization(path);
+            if (!run) throw ConfigError(path + ": missing");
+            list.push_back(std::move(*run));
+        }
+        return d.runs.emplace(kind, std::move(list)).first->second;
     }
     // The Fig. 11 result kept in the scene's folder (campaign.hpp), if any.
     std::optional<nlohmann::json> kept_fig11_result(double r, double g) const {
-        return read_fig11_result(options_, needs_.at(scene_name(r, g)));
+        return read_fig11_result(options_, scene_name(r, g));
     }
     std::size_t groups() const { return static_cast<std::size_t>(sizes_.groups); }
     double monolayers() const { return sizes_.particles / sizes_.width; }
@@ -259,10 +260,10 @@ verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d,
     const ScaleSizes& s = campaign.sizes();
     const bool small = prefix == "small_";
     const double step = step_of(s, prefix);
-    auto m =
-        verify::reduce_response(d.scene, step, d.runs[prefix + "plus"], d.runs[prefix + "minus"],
-                                s.integration * d.base.time_scale, response_grid(d),
-                                d.stationary.height.mean, campaign.groups(), !small);
+    auto m = verify::reduce_response(d.scene, step, campaign.runs(d, prefix + "plus"),
+                                     campaign.runs(d, prefix + "minus"),
+                                     s.integration * d.base.time_scale, response_grid(d),
+                                     d.stationary.height.mean, campaign.groups(), !small);
     // The +-dg average cancels the first order in dg; dg/g times the half-difference bounds the
     // rest and joins the errors as a systematic.
     for (std::size_t j = 0; bound_remainder && j < m.response.imag_part.size(); ++j) {
@@ -477,7 +478,7 @@ FigureOutput figure5(Campaign& campaign) {
     for (double r : fdr_restitutions()) {
         SceneData& d = campaign.scene(r, 1e-3);
         const auto velocities = verify::concatenate_groups(
-            sample_series(d.runs["stationary"], &SystemSample::Vz), campaign.groups());
+            sample_series(campaign.runs(d, "stationary"), &SystemSample::Vz), campaign.groups());
         const auto p = analysis::scaled_velocity_distribution(velocities);
         std::vector<double> centre;
         for (std::size_t b = 0; b < p.bin_low.size(); ++b)
@@ -576,9 +577,9 @@ FigureOutput figure7(Campaign& campaign) {
         options.sample_interval = d.scene.sample_interval;
         options.segment_length = campaign.sizes().segment_samples;
         const auto kinetic = analysis::estimate_power_spectrum(
-            verify::concatenate_groups(
-                sample_series(d.runs["stationary"], &SystemSample::K, 1.0 / d.scene.gravity),
-                campaign.groups()),
+            verify::concatenate_groups(sample_series(campaign.runs(d, "stationary"),
+                                                     &SystemSample::K, 1.0 / d.scene.gravity),
+                                       campaign.groups()),
             options);
         const ScaledSpectrum z = scaled_spectrum(d, 8.0);
         std::vector<double> w, sk, ske;
@@ -703,15 +704,6 @@ FigureOutput figure9(Campaign& campaign) {
     return f;
 }
 
-// A prediction of chi'' per bin with its delete-one-group jackknife.
-struct WindowedPrediction {
-    std::vector<double> value, error;
-    std::vector<std::vector<double>> replicates; // delete-one-group jackknife
-};
-struct WindowedPredictions {
-    WindowedPrediction average, plus, minus;
-};
-
 // The jackknife error of each bin from the delete-one-group replicates.
 WindowedPrediction with_jackknife_error(std::vector<double> value,
                                         std::vector<std::vector<double>> replicates) {
@@ -741,10 +733,11 @@ std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, Scen
                                                         const std::string& prefix) {
     const double dt = d.scene.sample_interval, step = step_of(campaign.sizes(), prefix);
     const double window = campaign.sizes().integration * d.base.time_scale;
-    const double record = static_cast<double>(d.runs[prefix + "plus"].front().samples.size()) * dt;
+    const double record =
+        static_cast<double>(campaign.runs(d, prefix + "plus").front().samples.size()) * dt;
     const double tail = record - window;
     const auto lags = static_cast<std::size_t>(std::ceil((1.0 + step) * record / dt)) + 1;
-    const auto records = sample_series(d.runs["stationary"], &SystemSample::Z);
+    const auto records = sample_series(campaign.runs(d, "stationary"), &SystemSample::Z);
     for (const auto& z : records)
         if (z.size() < lags) return std::nullopt;
     const auto& temperatures = d.stationary.effective_temperature;
@@ -860,7 +853,11 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                  std::nullopt,
                  std::nullopt,
                  {}};
-    const auto predictions = windowed_predictions(campaign, d, grid, prefix);
+    auto cached = d.predictions.find(prefix);
+    if (cached == d.predictions.end())
+        cached =
+            d.predictions.emplace(prefix, windowed_predictions(campaign, d, grid, prefix)).first;
+    const auto& predictions = cached->second;
     if (!predictions) return out;
     const double low = low_hat / time_scale, high = high_hat / time_scale;
     const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
@@ -921,17 +918,23 @@ FigureOutput figure10(Campaign& campaign) {
 // remainder's bound in the errors of chi'' (the extrapolation removes the remainder itself). Its
 // error adds the two in quadrature as if independent; the stationary records they share enter
 // both with the same sign, so the true error is smaller.
-void remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutput& f) {
+// Returns false if an interim report found the large-step ensemble incomplete (the test is then
+// left out: pending) rather than holding back the whole scene.
+bool remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutput& f) {
     const ScaleSizes& s = campaign.sizes();
     const double r = d.needs.restitution;
-    if (d.runs["large_plus"].empty() || d.runs["large_minus"].empty()) {
-        p.panel["t_fdr_over_t_eff_large_step"] = "pending"; // an interim report's
-        return;
+    try {
+        campaign.runs(d, "large_plus");
+        campaign.runs(d, "large_minus");
+    } catch (const ConfigError&) {
+        if (!campaign.options().report_only) throw;
+        p.panel["t_fdr_over_t_eff_large_step"] = "pending";
+        return false;
     }
     const FdrPanel large = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "large_");
     const FdrPanel relative_free = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "", false);
     const FdrPanel large_free = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "large_", false);
-    if (!large.scale || !relative_free.scale || !large_free.scale) return;
+    if (!large.scale || !relative_free.scale || !large_free.scale) return true;
     char step[48];
     std::snprintf(step, sizeof step, "dg/g = %g", s.large_step);
     Claim at_large = z_claim(11,
@@ -960,11 +963,17 @@ void remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutpu
         {"plus", {{"ratio", large.per_sign[0].ratio}, {"error", large.per_sign[0].error}}},
         {"minus", {{"ratio", large.per_sign[1].ratio}, {"error", large.per_sign[1].error}}},
         {"extrapolated", {{"ratio", extrapolated}, {"error", error}}}};
+    return true;
 }
 
 // Fig. 11's result for one restitution (what the figure and the report take from its scene),
-// with what it was reduced from: the file kept in the scene's folder (fig11_result_path).
-json fig11_result(Campaign& campaign, SceneData& d) {
+// with what it was reduced from: the file kept in the scene's folder (fig11_result_path), if
+// `complete` (an interim report may leave out the remainder test).
+struct Fig11Result {
+    json result;
+    bool complete = true;
+};
+Fig11Result fig11_result(Campaign& campaign, SceneData& d) {
     const double r = d.needs.restitution;
     FigureOutput f{11, {}, {}, {}};
     // Near the main peak: omega_hat from 1 to 4 (the peak sits near Omega_hat = 1.7).
@@ -992,7 +1001,7 @@ json fig11_result(Campaign& campaign, SceneData& d) {
     f.claims.push_back(p_claim(
         11, "as plotted, omega S / 2 T_eff against chi'' (omega_hat in [1, 4]), " + label_r(r),
         p.band));
-    if (d.needs.large_steps > 0) remainder_claims(campaign, d, p, f);
+    const bool complete = d.needs.large_steps == 0 || remainder_claims(campaign, d, p, f);
     const double ratio = te / t;
     const double ratio_error =
         ratio * std::hypot(d.stationary.temperature.error / te, d.stationary.kinetic.error / t);
@@ -1001,20 +1010,22 @@ json fig11_result(Campaign& campaign, SceneData& d) {
                             ratio_error, ratio > 3.0, "T_eff / T above 3"});
     json claims = json::array();
     for (const Claim& c : f.claims) claims.push_back(to_json(c));
-    double events = 0.0;
-    for (const auto& [kind, count] : realization_counts(d.needs))
-        for (const Realization& run : d.runs[kind])
-            events += static_cast<double>(run.counts_end.events);
-    return {{"scene", d.needs.name},
-            {"scale", to_string(campaign.options().scale)},
-            {"seed", campaign.options().seed},
-            {"version", version_string()},
-            {"realizations", realization_counts_json(d.needs)},
-            {"events", events},
-            {"restitution", r},
-            {"panel", p.panel},
-            {"claims", claims},
-            {"t_eff_over_t", {{"ratio", ratio}, {"error", ratio_error}}}};
+    const json counts = fig11_counts_json(campaign.options().scale, d.needs.name);
+    double events = 0.0; // of the realizations read here
+    for (auto kind = counts.begin(); complete && kind != counts.end(); ++kind)
+        for (int i = 0; i < kind.value().get<int>(); ++i)
+            events += static_cast<double>(campaign.runs(d, kind.key()).at(i).counts_end.events);
+    json result{{"scene", d.needs.name},
+                {"scale", to_string(campaign.options().scale)},
+                {"seed", campaign.options().seed},
+                {"version", version_string()},
+                {"realizations", counts},
+                {"events", events},
+                {"restitution", r},
+                {"panel", p.panel},
+                {"claims", claims},
+                {"t_eff_over_t", {{"ratio", ratio}, {"error", ratio_error}}}};
+    return {std::move(result), complete};
 }
 
 FigureOutput figure11(Campaign& campaign) {
@@ -1027,8 +1038,9 @@ FigureOutput figure11(Campaign& campaign) {
         std::optional<json> result;
         try {
             SceneData& d = campaign.scene(r, 1e-3);
-            result = fig11_result(campaign, d);
-            if (d.ensembles_complete)
+            auto reduced = fig11_result(campaign, d);
+            result = std::move(reduced.result);
+            if (reduced.complete)
                 f.kept.emplace_back(fig11_result_path(campaign.options().out, d.needs.name),
                                     *result);
         } catch (const ConfigError&) {

@@ -67,7 +67,7 @@ double campaign_events(const CampaignOptions& options) {
                 else
                     all_there = false;
         // A scene whose realizations are gone counts those its kept result was reduced from.
-        const auto kept = all_there ? std::nullopt : read_fig11_result(options, n);
+        const auto kept = all_there ? std::nullopt : read_fig11_result(options, n.name);
         events += kept ? kept->at("events").get<double>() : files;
     }
     return events;
