@@ -158,7 +158,9 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
     const double time_scale = base.at("time_scale");
     double master_time = 0.0, master_events = 0.0;
     for (int group = 1; group < sizes.groups; ++group) {
-        if (std::filesystem::exists(state_path(options.out, needs.name, group))) continue;
+        if (std::filesystem::exists(state_path(options.out, needs.name, group)) &&
+            std::filesystem::exists(realization_path(options.out, needs.name, "rung", group)))
+            continue;
         Engine engine(master,
                       read_checkpoint(state_path(options.out, needs.name, group - 1)).state);
         const auto rung = record_rung(engine, sizes.ladder_spacing * time_scale,
@@ -196,7 +198,8 @@ bool master_complete(const std::string& out, const std::string& scene, int group
     return true;
 }
 
-// The scenes some requested figure other than Fig. 11 needs.
+// The scenes some requested figure other than Fig. 11 needs (none if Fig. 11 is the only one:
+// an empty list would mean every figure to campaign_needs).
 std::vector<std::string> needed_beside_fig11(const CampaignOptions& options) {
     std::vector<int> others;
     for (int figure = 1; figure <= 10; ++figure)
@@ -326,16 +329,38 @@ std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
     std::ifstream in(path);
     if (!in) return std::nullopt;
     const auto result = nlohmann::json::parse(in, nullptr, false);
-    if (!result.is_object() || !result.contains("panel") || !result.contains("claims"))
-        throw ConfigError(path + ": not a Fig. 11 result (no panel or claims)");
-    if (result.value("scale", "") != to_string(options.scale) ||
-        result.value("seed", std::uint64_t{0}) != options.seed)
-        throw ConfigError(path + ": reduced at scale " + result.value("scale", "?") + ", seed " +
-                          std::to_string(result.value("seed", std::uint64_t{0})) +
+    // A number, or null (how a NaN is written).
+    auto number = [](const nlohmann::json& j) { return j.is_number() || j.is_null(); };
+    bool valid = result.is_object();
+    try {
+        valid = valid && result.at("scene").is_string() && result.at("scale").is_string() &&
+                result.at("seed").is_number_unsigned() && result.at("version").is_string() &&
+                result.at("format").is_number_integer() && result.at("realizations").is_object() &&
+                number(result.at("events")) && result.at("panel").is_object() &&
+                number(result.at("t_eff_over_t").at("ratio")) &&
+                number(result.at("t_eff_over_t").at("error")) && result.at("claims").is_array();
+        for (const auto& c : valid ? result.at("claims") : nlohmann::json::array())
+            valid = valid && c.at("figure").is_number_integer() && c.at("claim").is_string() &&
+                    c.at("paper").is_string() && number(c.at("ours")) && number(c.at("error")) &&
+                    c.at("agree").is_boolean() && c.at("criterion").is_string();
+    } catch (const nlohmann::json::exception&) {
+        valid = false;
+    }
+    if (!valid)
+        throw ConfigError(path + ": not a Fig. 11 result (needs scene, scale, seed, version, "
+                                 "format, realizations, events, panel, t_eff_over_t, claims)");
+    if (result.at("scene") != scene)
+        throw ConfigError(path + ": the result of scene " + result.at("scene").get<std::string>() +
+                          ", in the folder of " + scene);
+    if (result.at("scale") != to_string(options.scale) || result.at("seed") != options.seed)
+        throw ConfigError(path + ": reduced at scale " + result.at("scale").get<std::string>() +
+                          ", seed " + std::to_string(result.at("seed").get<std::uint64_t>()) +
                           "; this campaign is " + to_string(options.scale) + ", seed " +
                           std::to_string(options.seed));
-    if (result.value("realizations", nlohmann::json()) != fig11_counts_json(options.scale, scene))
-        return std::nullopt; // other ensemble sizes: reduced again from the files
+    // Another reduction or other ensemble sizes: reduced again from the files.
+    if (result.at("format") != fig11_result_format ||
+        result.at("realizations") != fig11_counts_json(options.scale, scene))
+        return std::nullopt;
     return result;
 }
 
@@ -391,8 +416,11 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     const std::vector<std::string> beside_fig11 = needed_beside_fig11(options);
     for (const SceneNeeds& n : needs) {
         if (std::find(beside_fig11.begin(), beside_fig11.end(), n.name) == beside_fig11.end() &&
+            std::filesystem::exists(base_path(options.out, n.name)) &&
             read_fig11_result(options, n.name)) {
-            ++totals.tasks_skipped; // its result is kept
+            ++totals.tasks_skipped; // its master; and its realizations (their result is kept):
+            for (const auto& kind_count : realization_counts(n))
+                totals.tasks_skipped += kind_count.second;
             continue;
         }
         const bool mastered = master_complete(options.out, n.name, sizes.groups);

@@ -75,8 +75,12 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
 // its folder (a replaced machine) go on with the other scenes. A scene that no requested figure
 // but Fig. 11 needs, and whose result is kept, is not run again.
 std::string fig11_result_path(const std::string& out, const std::string& scene);
-// The scene's kept result, or nullopt if there is none or it was reduced from other ensemble
-// sizes than Fig. 11 now needs; throws ConfigError if it belongs to another scale or seed.
+// Bumped when the Fig. 11 reduction changes what it computes: results kept by an older one are
+// then reduced again (or, without their realizations, left pending).
+inline constexpr int fig11_result_format = 1;
+// The scene's kept result, or nullopt if there is none or it was reduced in another format or
+// from other ensemble sizes than Fig. 11 now needs; throws ConfigError if it is malformed or
+// belongs to another scene, scale or seed.
 std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
                                                 const std::string& scene);
 // What Fig. 11 reads of the scene (realization counts by kind), as a kept result records it:

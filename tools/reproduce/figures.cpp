@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -966,9 +967,9 @@ bool remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutpu
     return true;
 }
 
-// Fig. 11's result for one restitution (what the figure and the report take from its scene),
-// with what it was reduced from: the file kept in the scene's folder (fig11_result_path), if
-// `complete` (an interim report may leave out the remainder test).
+// Fig. 11's result for one restitution (what the figure and the report take from its scene) and
+// what it was reduced from; written to fig11_result_path only if `complete` (an interim report
+// may leave out the remainder test).
 struct Fig11Result {
     json result;
     bool complete = true;
@@ -1019,6 +1020,7 @@ Fig11Result fig11_result(Campaign& campaign, SceneData& d) {
                 {"scale", to_string(campaign.options().scale)},
                 {"seed", campaign.options().seed},
                 {"version", version_string()},
+                {"format", fig11_result_format},
                 {"realizations", counts},
                 {"events", events},
                 {"restitution", r},
@@ -1031,23 +1033,32 @@ Fig11Result fig11_result(Campaign& campaign, SceneData& d) {
 FigureOutput figure11(Campaign& campaign) {
     FigureOutput f{11, {}, {}, {}};
     json panels = json::array();
-    std::vector<double> r_list, ratio, ratio_error, pending, from_kept;
+    std::vector<double> r_list, ratio, ratio_error, pending;
+    json from_kept = json::array(); // restitutions taken from kept results, with their versions
     for (double r : fdr_restitutions()) {
         // From the realizations if they are all there, else from the result kept in the
         // scene's folder (both give the same bytes: the kept one is this function's output).
+        // An interim reduction (the remainder test pending) gives way to a complete kept one.
         std::optional<json> result;
+        bool from_file = false;
         try {
             SceneData& d = campaign.scene(r, 1e-3);
             auto reduced = fig11_result(campaign, d);
-            result = std::move(reduced.result);
             if (reduced.complete)
-                f.kept.emplace_back(fig11_result_path(campaign.options().out, d.needs.name),
-                                    *result);
+                f.kept_files.emplace_back(fig11_result_path(campaign.options().out, d.needs.name),
+                                          reduced.result);
+            else if (auto kept = campaign.kept_fig11_result(r, 1e-3)) {
+                reduced.result = std::move(*kept);
+                from_file = true;
+            }
+            result = std::move(reduced.result);
         } catch (const ConfigError&) {
             result = campaign.kept_fig11_result(r, 1e-3);
             if (!result && !campaign.options().report_only) throw;
-            if (result) from_kept.push_back(r);
+            from_file = result.has_value();
         }
+        if (from_file)
+            from_kept.push_back({{"restitution", r}, {"version", result->at("version")}});
         if (!result) {
             pending.push_back(r);
             continue;
@@ -1055,8 +1066,8 @@ FigureOutput figure11(Campaign& campaign) {
         for (const json& c : result->at("claims")) f.claims.push_back(claim_from_json(c));
         panels.push_back(result->at("panel"));
         r_list.push_back(r);
-        ratio.push_back(result->at("t_eff_over_t").at("ratio"));
-        ratio_error.push_back(result->at("t_eff_over_t").at("error"));
+        ratio.push_back(number_or_nan(result->at("t_eff_over_t").at("ratio")));
+        ratio_error.push_back(number_or_nan(result->at("t_eff_over_t").at("error")));
     }
     panels.push_back(
         panel("T_eff / T", "r", "T_eff / T",
@@ -1080,9 +1091,18 @@ nlohmann::json to_json(const Claim& c) {
             {"error", c.error},   {"agree", c.agree}, {"criterion", c.criterion}};
 }
 
+double number_or_nan(const nlohmann::json& j) {
+    return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
+}
+
 Claim claim_from_json(const nlohmann::json& j) {
-    return {j.at("figure"), j.at("claim"), j.at("paper"),    j.at("ours"),
-            j.at("error"),  j.at("agree"), j.at("criterion")};
+    return {j.at("figure"),
+            j.at("claim"),
+            j.at("paper"),
+            number_or_nan(j.at("ours")),
+            number_or_nan(j.at("error")),
+            j.at("agree"),
+            j.at("criterion")};
 }
 
 std::vector<FigureOutput> reduce_figures(const CampaignOptions& options) {

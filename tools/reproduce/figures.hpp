@@ -23,14 +23,15 @@ struct Claim {
 };
 
 nlohmann::json to_json(const Claim& claim);
-Claim claim_from_json(const nlohmann::json& json);
+Claim claim_from_json(const nlohmann::json& json); // as to_json wrote it (a NaN as null)
+double number_or_nan(const nlohmann::json& json);
 
 struct FigureOutput {
     int figure = 0;
     nlohmann::json data;
     std::vector<Claim> claims;
     // Per-scene results to keep beside the realizations (path, contents): Fig. 11's.
-    std::vector<std::pair<std::string, nlohmann::json>> kept;
+    std::vector<std::pair<std::string, nlohmann::json>> kept_files;
 };
 
 // Figures 1..11 (empty: all) from the campaign in options.out.

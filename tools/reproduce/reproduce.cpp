@@ -68,7 +68,7 @@ double campaign_events(const CampaignOptions& options) {
                     all_there = false;
         // A scene whose realizations are gone counts those its kept result was reduced from.
         const auto kept = all_there ? std::nullopt : read_fig11_result(options, n.name);
-        events += kept ? kept->at("events").get<double>() : files;
+        events += kept ? number_or_nan(kept->at("events")) : files;
     }
     return events;
 }
@@ -127,11 +127,14 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
     }
     for (const FigureOutput& f : figures)
         if (f.data.contains("from_kept_results")) {
-            md << "Figure " << f.figure << ": r =";
-            for (const auto& r : f.data["from_kept_results"]) md << " " << r.get<double>();
-            md << " from the results kept in their scene folders (scenes/*/fig11.json, each with "
-                  "the version that reduced it; their realization files are not in this "
-                  "folder).\n\n";
+            md << "Figure " << f.figure
+               << ": from the results kept in their scene folders "
+                  "(scenes/*/fig11.json; their realization files are not in this folder or are "
+                  "incomplete):";
+            for (const auto& kept : f.data["from_kept_results"])
+                md << " r = " << kept.at("restitution").get<double>() << " (reduced by "
+                   << kept.at("version").get<std::string>() << ")";
+            md << ".\n\n";
         }
     if (options.report_only) {
         // An interim report: say what it leaves out.
@@ -147,8 +150,11 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
                 missing += (missing.empty() ? "" : ", ") + std::to_string(figure);
         }
         md << "INTERIM (--report-only): reduced from the realizations present; ";
-        md << (missing.empty() ? std::string("every requested figure is complete")
-                               : "not reduced, ensembles incomplete: figure(s) " + missing);
+        md << (!missing.empty() ? "not reduced, ensembles incomplete: figure(s) " + missing
+               : earlier.empty()
+                   ? std::string("every requested figure is complete")
+                   : std::string("every requested figure is reduced or kept from an earlier "
+                                 "reduction (below)"));
         for (const FigureOutput& f : figures)
             if (f.data.contains("pending")) {
                 md << "; figure " << f.figure << " without r =";
@@ -216,32 +222,44 @@ void write_timings(const CampaignOptions& options, const CampaignTotals& totals,
 }
 
 // The requested figures that `reduced` lacks but the folder's figures/ holds from an earlier
-// reduction: their figN.json as written then and their claims from the earlier claims.json.
+// reduction: their figN.json as written then, with its claims (figN.json holds them since
+// 2026-12-17; for older files they come from the earlier claims.json).
 std::vector<FigureOutput> earlier_figures(const CampaignOptions& options,
                                           const std::vector<FigureOutput>& reduced) {
     std::vector<FigureOutput> earlier;
-    std::ifstream claims_in(options.out + "/figures/claims.json");
-    if (!claims_in) return earlier;
-    const auto claims = nlohmann::json::parse(claims_in, nullptr, false);
+    const std::string folder = options.out + "/figures/";
+    nlohmann::json claims = nlohmann::json::array();
+    if (std::ifstream in(folder + "claims.json"); in)
+        claims = nlohmann::json::parse(in, nullptr, false);
     for (int figure = 1; figure <= 11; ++figure) {
         const auto& wanted = options.figures;
         if ((!wanted.empty() && std::find(wanted.begin(), wanted.end(), figure) == wanted.end()) ||
             std::any_of(reduced.begin(), reduced.end(),
                         [&](const FigureOutput& f) { return f.figure == figure; }))
             continue;
-        std::ifstream in(options.out + "/figures/fig" + std::to_string(figure) + ".json");
+        const std::string path = folder + "fig" + std::to_string(figure) + ".json";
+        std::ifstream in(path);
         if (!in) continue;
         FigureOutput f;
         f.figure = figure;
-        f.data = nlohmann::json::parse(in, nullptr, false);
-        if (!f.data.is_object() || !claims.is_array())
-            throw ConfigError(options.out + "/figures: fig" + std::to_string(figure) +
-                              ".json or claims.json is not valid JSON");
-        for (const auto& c : claims)
-            if (c.at("figure") == figure) f.claims.push_back(claim_from_json(c));
+        try {
+            f.data = nlohmann::json::parse(in);
+            const auto& own = f.data.contains("claims") ? f.data.at("claims") : claims;
+            for (const auto& c : own)
+                if (c.at("figure") == figure) f.claims.push_back(claim_from_json(c));
+        } catch (const nlohmann::json::exception& e) {
+            throw ConfigError(path + " (or claims.json): not as reproduce wrote it (" +
+                              std::string(e.what()) + ")");
+        }
         earlier.push_back(std::move(f));
     }
     return earlier;
+}
+
+nlohmann::json claims_json(const std::vector<Claim>& claims) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const Claim& c : claims) list.push_back(to_json(c));
+    return list;
 }
 
 // The figures, claims, report and plots of what the folder holds; after a run that computed
@@ -264,11 +282,21 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     for (const FigureOutput& f : outputs) {
         nlohmann::json data = f.data;
         data["provenance"] = nlohmann::json::parse(provenance);
+        data["claims"] = claims_json(f.claims); // so that it can be kept alone (--keep-earlier)
         write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
                               data.dump(1) + "\n");
-        for (const auto& [path, result] : f.kept)
+        for (const auto& [path, result] : f.kept_files)
             write_file_atomically(path, result.dump(1) + "\n");
     }
+    // Earlier figures from before figN.json held its claims get them now, provenance unchanged:
+    // a later reduction of other figures rewrites claims.json without them.
+    for (const FigureOutput& f : earlier)
+        if (!f.data.contains("claims")) {
+            nlohmann::json data = f.data;
+            data["claims"] = claims_json(f.claims);
+            write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
+                                  data.dump(1) + "\n");
+        }
     std::vector<FigureOutput> all = outputs;
     all.insert(all.end(), earlier.begin(), earlier.end());
     std::stable_sort(all.begin(), all.end(), [](const FigureOutput& a, const FigureOutput& b) {
@@ -276,7 +304,7 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     });
     nlohmann::json claims = nlohmann::json::array();
     for (const FigureOutput& f : all)
-        for (const Claim& c : f.claims) claims.push_back(to_json(c));
+        for (const auto& c : claims_json(f.claims)) claims.push_back(c);
     write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
     write_file_atomically(out + "/figures/REPORT.md", report(options, all, earlier));
     if (totals) write_timings(options, *totals, figures);

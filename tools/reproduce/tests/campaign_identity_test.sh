@@ -66,6 +66,8 @@ echo "masters beside the realizations of a mastered scene = run in order"
 # report still reduces Fig. 8 (the same r = 0.992 scene) and Fig. 11 with r = 0.992.
 "$reproduce" --scale tiny --figure 8 --figure 11 --no-plots --quiet --threads 2 --out "$work/large"
 rm "$work/large/scenes/r0.992_g0.001/large_plus_0.bin"
+# (without the scene's kept result, which would stand in for the interim one: kept_result_test.sh)
+rm "$work/large/scenes/r0.992_g0.001/fig11.json"
 "$reproduce" --scale tiny --figure 8 --figure 11 --no-plots --quiet --report-only --out "$work/large"
 ! grep -q "not reduced" "$work/large/figures/REPORT.md" ||
   { echo "a missing large step held back a figure" >&2; exit 1; }

@@ -32,22 +32,46 @@ without_key() { # the figure's data without the list of restitutions taken from 
   /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); d.pop("from_kept_results",None); print(json.dumps(d,sort_keys=True))' "$1"
 }
 
+pending_is() { # pending_is FOLDER LIST: Fig. 11's pending restitutions are LIST (JSON)
+  /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d.get("pending")==json.loads(sys.argv[2]) else 1)' "$1/figures/fig11.json" "$2"
+}
+events_of() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["campaign_events"])' "$1/timings.json"; }
+
 # Report-only: every scene but the rerun one from its kept result, the rerun one pending.
 rebuild "$work/interim"
 "$reproduce" "${args[@]}" --report-only --out "$work/interim"
-grep -q '"pending"' "$work/interim/figures/fig11.json" && grep -q "from the results kept" "$work/interim/figures/REPORT.md" ||
-  { echo "report-only: the rerun scene is not pending or the kept results are not named" >&2; exit 1; }
+pending_is "$work/interim" '[0.99]' && grep -q "from the results kept" "$work/interim/figures/REPORT.md" ||
+  { echo "report-only: pending is not [0.99] or the kept results are not named" >&2; exit 1; }
 echo "report-only: kept results reduced, the scene without one pending"
 
 rebuild "$work/restored"
 "$reproduce" "${args[@]}" --out "$work/restored"
-! ls "$work"/restored/scenes/$kept/*.bin >/dev/null 2>&1 || { echo "a scene with a kept result was run again" >&2; exit 1; }
+for d in "$work"/restored/scenes/*/; do
+  [ "$(basename "$d")" = "$rerun" ] && continue
+  ! ls "$d"*.bin >/dev/null 2>&1 || { echo "$(basename "$d"): its result is kept, but it ran again" >&2; exit 1; }
+done
 for f in "$work"/full/scenes/$rerun/*; do cmp "$f" "$work/restored/${f#"$work"/full/}"; done
 cmp "$work/full/figures/claims.json" "$work/restored/figures/claims.json"
 [ "$(without_key "$work/full/figures/fig11.json")" = "$(without_key "$work/restored/figures/fig11.json")" ] ||
   { echo "fig11.json differs from the one reduced from the realizations" >&2; exit 1; }
-cmp "$work/full/scenes/$kept/fig11.json" "$work/restored/scenes/$kept/fig11.json"
-echo "rebuilt folder: kept results used, the lost scene run again from its check: same figure and claims"
+[ "$(events_of "$work/full")" = "$(events_of "$work/restored")" ] ||
+  { echo "campaign_events: $(events_of "$work/full") from the files, $(events_of "$work/restored") with kept results" >&2; exit 1; }
+echo "rebuilt folder: kept results used, the lost scene run again from its check: same figure, claims, events"
+
+# An interim reduction (a large step missing: the remainder test pending) is not kept, and gives
+# way to a complete kept result.
+cp -r "$work/full" "$work/partial"
+rm "$work/partial/scenes/$kept/large_plus_0.bin"
+"$reproduce" "${args[@]}" --report-only --out "$work/partial"
+grep -q "r = 0.992 (reduced by" "$work/partial/figures/REPORT.md" ||
+  { echo "the interim reduction was used instead of the complete kept result" >&2; exit 1; }
+cmp "$work/full/scenes/$kept/fig11.json" "$work/partial/scenes/$kept/fig11.json"
+rm "$work/partial/scenes/$kept/fig11.json"
+"$reproduce" "${args[@]}" --report-only --out "$work/partial"
+[ ! -f "$work/partial/scenes/$kept/fig11.json" ] || { echo "an interim reduction was kept" >&2; exit 1; }
+grep -q '"t_fdr_over_t_eff_large_step": "pending"' "$work/partial/figures/fig11.json" ||
+  { echo "the remainder test is not pending" >&2; exit 1; }
+echo "interim: not kept; a complete kept result is used instead"
 
 # Power: the claims do come from the kept file (an altered value shows up in the report) ...
 rebuild "$work/altered"
@@ -64,11 +88,21 @@ grep -q "from the results kept" "$work/resized/figures/REPORT.md"
 # ... and one of another seed is refused: exit 2, nothing run.
 rebuild "$work/foreign"
 sed -i 's/"seed": [0-9]*/"seed": 7/' "$work/foreign/scenes/$kept/fig11.json"
-status=0
-"$reproduce" "${args[@]}" --out "$work/foreign" 2>/dev/null || status=$?
-[ "$status" = 2 ] || { echo "a kept result of another seed: exit $status, expected 2" >&2; exit 1; }
-! ls "$work"/foreign/scenes/*/*.bin >/dev/null 2>&1 || { echo "ran with a foreign kept result" >&2; exit 1; }
-echo "power: altered kept value read; other sizes not used; another seed refused"
+refused() { # refused FOLDER MESSAGE: the campaign exits 2 naming MESSAGE and runs nothing
+  local status=0
+  "$reproduce" "${args[@]}" --out "$1" 2>"$1.err" || status=$?
+  [ "$status" = 2 ] && grep -q "$2" "$1.err" || { echo "$1: exit $status, expected 2 with '$2'" >&2; cat "$1.err" >&2; exit 1; }
+  ! ls "$1"/scenes/*/*.bin >/dev/null 2>&1 || { echo "$1: ran with a foreign kept result" >&2; exit 1; }
+}
+refused "$work/foreign" "reduced at scale tiny, seed 7"
+# ... as is another scene's result, or a file that is not a result.
+rebuild "$work/moved"
+cp "$work/full/scenes/r0.994_g0.001/fig11.json" "$work/moved/scenes/$kept/fig11.json"
+refused "$work/moved" "the result of scene r0.994_g0.001"
+rebuild "$work/broken"
+sed -i 's/"claims"/"claimz"/' "$work/broken/scenes/$kept/fig11.json"
+refused "$work/broken" "not a Fig. 11 result"
+echo "power: altered kept value read; other sizes not used; another seed, scene or a broken file refused"
 
 # --keep-earlier: a figure that cannot be reduced any more (no realizations, no kept results)
 # keeps what the folder's earlier reduction wrote; without the flag there is nothing to report.
@@ -83,4 +117,14 @@ cmp "$work/full/figures/claims.json" "$work/earlier/figures/claims.json"
 cmp "$work/full/figures/fig11.json" "$work/earlier/figures/fig11.json"
 grep -q "Figure 11: kept as an earlier reduction" "$work/earlier/figures/REPORT.md" ||
   { echo "REPORT.md does not name the figure kept from the earlier reduction" >&2; exit 1; }
-echo "--keep-earlier: an unreducible figure keeps its earlier data and claims"
+# A figure keeps its claims in its own file: a later claims.json without them (written by a
+# reduction of other figures) loses nothing ...
+rm "$work/earlier/figures/claims.json"
+"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/earlier"
+cmp "$work/full/figures/claims.json" "$work/earlier/figures/claims.json"
+# ... and a figure file from before that takes its claims from claims.json and gets them.
+/usr/bin/python3 -c 'import json,sys; p=sys.argv[1]; d=json.load(open(p)); del d["claims"]; open(p,"w").write(json.dumps(d,indent=1)+"\n")' "$work/earlier/figures/fig11.json"
+"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/earlier"
+cmp "$work/full/figures/claims.json" "$work/earlier/figures/claims.json"
+grep -q '"claims"' "$work/earlier/figures/fig11.json" || { echo "an old figure file did not get its claims" >&2; exit 1; }
+echo "--keep-earlier: an unreducible figure keeps its earlier data and claims (from its own file)"
