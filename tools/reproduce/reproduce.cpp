@@ -154,7 +154,7 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
                : earlier.empty()
                    ? std::string("every requested figure is complete")
                    : std::string("every requested figure is reduced or kept from an earlier "
-                                 "reduction (below)"));
+                                 "reduction (above)"));
         for (const FigureOutput& f : figures)
             if (f.data.contains("pending")) {
                 md << "; figure " << f.figure << " without r =";
