@@ -1037,7 +1037,8 @@ FigureOutput figure11(Campaign& campaign) {
     json from_kept = json::array(); // restitutions taken from kept results, with their versions
     for (double r : fdr_restitutions()) {
         // From the realizations if they are all there, else from the result kept in the
-        // scene's folder (both give the same bytes: the kept one is this function's output).
+        // scene's folder (the same data and claims: the file is this function's output, by the
+        // build named in it).
         // An interim reduction (the remainder test pending) gives way to a complete kept one.
         std::optional<json> result;
         bool from_file = false;
