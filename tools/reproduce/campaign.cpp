@@ -198,18 +198,19 @@ bool master_complete(const std::string& out, const std::string& scene, int group
     return true;
 }
 
-// The scenes some requested figure other than Fig. 11 needs (none if Fig. 11 is the only one:
-// an empty list would mean every figure to campaign_needs).
-std::vector<std::string> needed_beside_fig11(const CampaignOptions& options) {
+// What the requested figures other than Fig. 11 need (nothing if Fig. 11 is the only one: an
+// empty list would mean every figure to campaign_needs).
+std::vector<SceneNeeds> needs_beside_fig11(const CampaignOptions& options) {
     std::vector<int> others;
     for (int figure = 1; figure <= 10; ++figure)
-        if (options.figures.empty() || std::find(options.figures.begin(), options.figures.end(),
-                                                 figure) != options.figures.end())
-            others.push_back(figure);
-    std::vector<std::string> names;
-    if (!others.empty())
-        for (const SceneNeeds& n : campaign_needs(options.scale, others)) names.push_back(n.name);
-    return names;
+        if (wants_figure(options.figures, figure)) others.push_back(figure);
+    return others.empty() ? std::vector<SceneNeeds>{} : campaign_needs(options.scale, others);
+}
+
+int realization_tasks(const SceneNeeds& needs) {
+    int tasks = 0;
+    for (const auto& kind_count : realization_counts(needs)) tasks += kind_count.second;
+    return tasks;
 }
 
 // One file's worth of work: a realization of `kind`, or the scene's master ("master").
@@ -413,26 +414,31 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
 
     // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
     std::vector<Task> masters, ready, later; // ready: realizations of scenes with a master
-    const std::vector<std::string> beside_fig11 = needed_beside_fig11(options);
-    for (const SceneNeeds& n : needs) {
-        if (std::find(beside_fig11.begin(), beside_fig11.end(), n.name) == beside_fig11.end() &&
-            std::filesystem::exists(base_path(options.out, n.name)) &&
-            read_fig11_result(options, n.name)) {
-            ++totals.tasks_skipped; // its master; and its realizations (their result is kept):
-            for (const auto& kind_count : realization_counts(n))
-                totals.tasks_skipped += kind_count.second;
-            continue;
+    const std::vector<SceneNeeds> beside_fig11 = needs_beside_fig11(options);
+    for (const SceneNeeds& all : needs) {
+        // A scene whose Fig. 11 result is kept runs only what the other figures need of it.
+        const SceneNeeds* n = &all;
+        if (std::filesystem::exists(base_path(options.out, all.name)) &&
+            read_fig11_result(options, all.name)) {
+            auto other = std::find_if(beside_fig11.begin(), beside_fig11.end(),
+                                      [&](const SceneNeeds& o) { return o.name == all.name; });
+            if (other == beside_fig11.end()) {
+                totals.tasks_skipped += 1 + realization_tasks(all);
+                continue;
+            }
+            totals.tasks_skipped += realization_tasks(all) - realization_tasks(*other);
+            n = &*other;
         }
-        const bool mastered = master_complete(options.out, n.name, sizes.groups);
+        const bool mastered = master_complete(options.out, n->name, sizes.groups);
         if (mastered)
             ++totals.tasks_skipped;
         else
-            masters.push_back({&n, "master", 0});
-        for (const auto& [kind, count] : realization_counts(n))
+            masters.push_back({n, "master", 0});
+        for (const auto& [kind, count] : realization_counts(*n))
             for (int i = 0; i < count; ++i) {
                 bool present = false;
                 try {
-                    present = read_realization(realization_path(options.out, n.name, kind, i))
+                    present = read_realization(realization_path(options.out, n->name, kind, i))
                                   .has_value();
                 } catch (const ConfigError&) {
                     present = false; // a damaged file is run again
@@ -440,7 +446,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
                 if (present)
                     ++totals.tasks_skipped;
                 else
-                    (mastered ? ready : later).push_back({&n, kind, i});
+                    (mastered ? ready : later).push_back({n, kind, i});
             }
     }
     // Longest master first, so that the last to finish is a short one.

@@ -1113,9 +1113,7 @@ std::vector<FigureOutput> reduce_figures(const CampaignOptions& options) {
                                     figure7, figure8, figure9, figure10, figure11};
     std::vector<FigureOutput> out;
     for (int figure = 1; figure <= 11; ++figure) {
-        if (!options.figures.empty() && std::find(options.figures.begin(), options.figures.end(),
-                                                  figure) == options.figures.end())
-            continue;
+        if (!wants_figure(options.figures, figure)) continue;
         FigureOutput f;
         try {
             f = reductions[figure - 1](campaign);

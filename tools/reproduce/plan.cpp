@@ -100,6 +100,10 @@ double guessed_events_per_time_scale(double restitution, double gravity, double 
     return 1.1 * 2.0 * guessed_kinetic_energy(restitution, monolayers) / gravity + 80.0;
 }
 
+bool wants_figure(const std::vector<int>& figures, int figure) {
+    return figures.empty() || std::find(figures.begin(), figures.end(), figure) != figures.end();
+}
+
 std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<int>& figures) {
     const ScaleSizes s = sizes_for(scale);
     std::map<std::string, SceneNeeds> needs;
@@ -110,10 +114,7 @@ std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<in
         n.gravity = g;
         return n;
     };
-    auto wants = [&](int figure) {
-        return figures.empty() ||
-               std::find(figures.begin(), figures.end(), figure) != figures.end();
-    };
+    auto wants = [&](int figure) { return wants_figure(figures, figure); };
     auto at_least = [](int& count, int wanted) { count = std::max(count, wanted); };
     // Figs. 1-4 need only the master trajectory of their scenes (its rungs).
     if (wants(1))

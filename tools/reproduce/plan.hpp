@@ -55,6 +55,9 @@ struct SceneNeeds {
     int large_steps = 0; // per sign at large_step
 };
 
+// Whether `figure` is among the chosen figures (1..11; empty: all).
+bool wants_figure(const std::vector<int>& figures, int figure);
+
 // The scenes and ensemble sizes the chosen figures (1..11; empty: all) need.
 std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<int>& figures);
 

@@ -32,6 +32,11 @@
 namespace gfdr::reproduce {
 namespace {
 
+bool holds_figure(const std::vector<FigureOutput>& figures, int figure) {
+    return std::any_of(figures.begin(), figures.end(),
+                       [&](const FigureOutput& f) { return f.figure == figure; });
+}
+
 std::string provenance_json(const CampaignOptions& options) {
     const ScaleSizes s = sizes_for(options.scale);
     nlohmann::json j{{"version", version_string()},
@@ -140,13 +145,7 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
         // An interim report: say what it leaves out.
         std::string missing;
         for (int figure = 1; figure <= 11; ++figure) {
-            const bool wanted = options.figures.empty() ||
-                                std::find(options.figures.begin(), options.figures.end(), figure) !=
-                                    options.figures.end();
-            const bool reduced =
-                std::any_of(figures.begin(), figures.end(),
-                            [&](const FigureOutput& f) { return f.figure == figure; });
-            if (wanted && !reduced)
+            if (wants_figure(options.figures, figure) && !holds_figure(figures, figure))
                 missing += (missing.empty() ? "" : ", ") + std::to_string(figure);
         }
         md << "INTERIM (--report-only): reduced from the realizations present; ";
@@ -232,11 +231,7 @@ std::vector<FigureOutput> earlier_figures(const CampaignOptions& options,
     if (std::ifstream in(folder + "claims.json"); in)
         claims = nlohmann::json::parse(in, nullptr, false);
     for (int figure = 1; figure <= 11; ++figure) {
-        const auto& wanted = options.figures;
-        if ((!wanted.empty() && std::find(wanted.begin(), wanted.end(), figure) == wanted.end()) ||
-            std::any_of(reduced.begin(), reduced.end(),
-                        [&](const FigureOutput& f) { return f.figure == figure; }))
-            continue;
+        if (!wants_figure(options.figures, figure) || holds_figure(reduced, figure)) continue;
         const std::string path = folder + "fig" + std::to_string(figure) + ".json";
         std::ifstream in(path);
         if (!in) continue;
@@ -304,7 +299,7 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     });
     nlohmann::json claims = nlohmann::json::array();
     for (const FigureOutput& f : all)
-        for (const auto& c : claims_json(f.claims)) claims.push_back(c);
+        for (const Claim& c : f.claims) claims.push_back(to_json(c));
     write_file_atomically(out + "/figures/claims.json", claims.dump(1) + "\n");
     write_file_atomically(out + "/figures/REPORT.md", report(options, all, earlier));
     if (totals) write_timings(options, *totals, figures);

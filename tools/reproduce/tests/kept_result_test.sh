@@ -58,6 +58,23 @@ cmp "$work/full/figures/claims.json" "$work/restored/figures/claims.json"
   { echo "campaign_events: $(events_of "$work/full") from the files, $(events_of "$work/restored") with kept results" >&2; exit 1; }
 echo "rebuilt folder: kept results used, the lost scene run again from its check: same figure, claims, events"
 
+# A kept scene runs only what the other requested figures need of it: Fig. 3 its master (rungs,
+# no realization), Fig. 7 also its stationary ensemble (no steps); Fig. 11 stays as kept.
+for also in 3 7; do
+  rebuild "$work/beside$also"
+  "$reproduce" "${args[@]}" --figure "$also" --out "$work/beside$also"
+  scene="$work/beside$also/scenes/$kept"
+  ls "$scene"/rung_*.bin >/dev/null 2>&1 || { echo "--figure $also: the kept scene's master was not run" >&2; exit 1; }
+  ! ls "$scene"/{plus,minus,large_plus,large_minus}_*.bin >/dev/null 2>&1 ||
+    { echo "--figure $also: the kept scene ran step realizations Fig. $also does not need" >&2; exit 1; }
+  if [ "$also" = 7 ]; then wanted=yes; else wanted=no; fi
+  if ls "$scene"/stationary_*.bin >/dev/null 2>&1; then ran=yes; else ran=no; fi
+  [ "$ran" = "$wanted" ] || { echo "--figure $also: stationary realizations run: $ran, needed: $wanted" >&2; exit 1; }
+  [ "$(without_key "$work/full/figures/fig11.json")" = "$(without_key "$work/beside$also/figures/fig11.json")" ] ||
+    { echo "--figure $also: fig11.json differs from the one reduced from the realizations" >&2; exit 1; }
+done
+echo "beside other figures: a kept scene runs only what they need of it"
+
 # An interim reduction (a large step missing: the remainder test pending) is not kept, and gives
 # way to a complete kept result.
 cp -r "$work/full" "$work/partial"
