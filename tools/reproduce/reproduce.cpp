@@ -413,12 +413,15 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
                 scene_time_scales * s.particles *
                 guessed_events_per_time_scale(n.restitution, n.gravity, s.particles / s.width);
         }
-        // ~3.5e6 events/s per thread on this machine's columns (preview run, 2026-12-15).
-        const double cpu_seconds = events / 3.5e6;
+        // Events per second per thread, two threads on 2 cores: 3.5e6 on the N = 500 preview
+        // columns (2026-12-15), 2.2e6 on the N = 5000 paper columns at g = 1e-3, whose state
+        // no longer fits the cache (2026-12-17; a later machine of the same kind).
+        const double rate = options.scale == CampaignScale::paper ? 2.2e6 : 3.5e6;
+        const double cpu_seconds = events / rate;
         std::fprintf(stderr,
                      "[reproduce] %s scale: %zu scenes, %.3g c/g of simulated time, ~%.2g events, "
-                     "estimated %.2g CPU "
-                     "hours (%.2g h of wall time on %d threads x %d ranks)\n",
+                     "estimated %.2g CPU hours for the whole campaign (%.2g h of wall time on %d "
+                     "threads x %d ranks; the ETA below counts what is left)\n",
                      scale.c_str(), needs.size(), time_scales, events, cpu_seconds / 3600,
                      cpu_seconds / 3600 / (options.threads * ranks), options.threads, ranks);
     }
