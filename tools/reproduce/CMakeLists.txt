@@ -16,5 +16,6 @@ add_test(NAME reproduce_campaign_identity
           $<$<BOOL:${MPI_CXX_FOUND}>:${GFDR_MPIRUN}>)
 set_tests_properties(reproduce_campaign_identity PROPERTIES LABELS reproduce TIMEOUT 900)
 add_test(NAME reproduce_kept_results
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kept_result_test.sh $<TARGET_FILE:reproduce>)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kept_result_test.sh $<TARGET_FILE:reproduce>
+          $<$<BOOL:${MPI_CXX_FOUND}>:${GFDR_MPIRUN}>)
 set_tests_properties(reproduce_kept_results PROPERTIES LABELS reproduce TIMEOUT 900)

@@ -4,12 +4,14 @@
 # fig11.json of each scene; no branch states, rungs or realizations) gives the same figure and
 # claims as the folder it was taken from, runs nothing for the scenes whose result is kept, and
 # runs again, from its stationarity check, a scene whose result is not.
-# Usage: kept_result_test.sh REPRODUCE
+# Usage: kept_result_test.sh REPRODUCE [MPIRUN]
 set -euo pipefail
 reproduce=$1
+mpirun=${2:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-args=(--scale tiny --figure 11 --no-plots --quiet --threads 2)
+base_args=(--scale tiny --figure 11 --no-plots --quiet)
+args=("${base_args[@]}" --threads 2)
 kept=r0.992_g0.001 # its result is kept
 rerun=r0.99_g0.001 # its result is lost with its realizations
 
@@ -44,19 +46,29 @@ pending_is "$work/interim" '[0.99]' && grep -q "from the results kept" "$work/in
   { echo "report-only: pending is not [0.99] or the kept results are not named" >&2; exit 1; }
 echo "report-only: kept results reduced, the scene without one pending"
 
+restored_as_full() { # restored_as_full FOLDER: kept scenes not run, the rest as in the full run
+  for d in "$1"/scenes/*/; do
+    [ "$(basename "$d")" = "$rerun" ] && continue
+    ! ls "$d"*.bin >/dev/null 2>&1 || { echo "$(basename "$d"): its result is kept, but it ran again" >&2; exit 1; }
+  done
+  for f in "$work"/full/scenes/$rerun/*; do cmp "$f" "$1/${f#"$work"/full/}"; done
+  cmp "$work/full/figures/claims.json" "$1/figures/claims.json"
+  [ "$(without_key "$work/full/figures/fig11.json")" = "$(without_key "$1/figures/fig11.json")" ] ||
+    { echo "$1: fig11.json differs from the one reduced from the realizations" >&2; exit 1; }
+  [ "$(events_of "$work/full")" = "$(events_of "$1")" ] ||
+    { echo "campaign_events: $(events_of "$work/full") from the files, $(events_of "$1") with kept results" >&2; exit 1; }
+}
 rebuild "$work/restored"
 "$reproduce" "${args[@]}" --out "$work/restored"
-for d in "$work"/restored/scenes/*/; do
-  [ "$(basename "$d")" = "$rerun" ] && continue
-  ! ls "$d"*.bin >/dev/null 2>&1 || { echo "$(basename "$d"): its result is kept, but it ran again" >&2; exit 1; }
-done
-for f in "$work"/full/scenes/$rerun/*; do cmp "$f" "$work/restored/${f#"$work"/full/}"; done
-cmp "$work/full/figures/claims.json" "$work/restored/figures/claims.json"
-[ "$(without_key "$work/full/figures/fig11.json")" = "$(without_key "$work/restored/figures/fig11.json")" ] ||
-  { echo "fig11.json differs from the one reduced from the realizations" >&2; exit 1; }
-[ "$(events_of "$work/full")" = "$(events_of "$work/restored")" ] ||
-  { echo "campaign_events: $(events_of "$work/full") from the files, $(events_of "$work/restored") with kept results" >&2; exit 1; }
+restored_as_full "$work/restored"
 echo "rebuilt folder: kept results used, the lost scene run again from its check: same figure, claims, events"
+if [ -n "$mpirun" ]; then # every rank lists the same tasks: the kept scenes on none
+  rebuild "$work/restored_mpi"
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+    "$mpirun" -np 2 --oversubscribe "$reproduce" "${base_args[@]}" --threads 1 --out "$work/restored_mpi"
+  restored_as_full "$work/restored_mpi"
+  echo "rebuilt folder under mpirun -np 2: the same"
+fi
 
 # A kept scene runs only what the other requested figures need of it: Fig. 3 its master (rungs,
 # no realization), Fig. 7 also its stationary ensemble (no steps); Fig. 11 stays as kept.
