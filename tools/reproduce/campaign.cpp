@@ -18,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <sstream>
 
 namespace gfdr::reproduce {
 namespace {
@@ -397,57 +398,141 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
     return verify::stepped_scene(scene, step_of(sizes, kind), sign);
 }
 
+namespace {
+
+// Expected events of a master trajectory (for the order and the ETA): the r -> 1 columns cost
+// several times more per c/g.
+double expected_master_events(const ScaleSizes& sizes, const SceneNeeds& n) {
+    const double time_scales =
+        sizes.equilibration + 2 * sizes.check_window + (sizes.groups - 1) * sizes.ladder_spacing;
+    return time_scales * sizes.particles *
+           guessed_events_per_time_scale(n.restitution, n.gravity, sizes.particles / sizes.width);
+}
+
+// Events per c/g of the scene's master trajectory (a realization's cost per c/g).
+double measured_events_per_time_scale(const BaseState& base) {
+    return base.events / std::max(base.master_time / base.time_scale, 1e-300);
+}
+
+// c/g of simulated time in one realization of `kind`: its decorrelation and its record.
+double realization_time_scales(const ScaleSizes& sizes, const std::string& kind) {
+    return sizes.decorrelation + record_samples(sizes, kind) / sizes.samples_per_time_scale;
+}
+
+// What is still to run of one scene: its master unless complete, and the realizations not yet
+// present (a damaged file counts as missing); of a scene whose Fig. 11 result is kept, only what
+// the other requested figures need of it.
+struct ScenePending {
+    const SceneNeeds* runs = nullptr; // what is run of the scene (nullptr: nothing)
+    bool kept = false;                // its Fig. 11 result is kept
+    bool master = false;              // its master is to run
+    std::vector<std::pair<std::string, int>> realizations; // (kind, index) to run
+    int skipped = 0; // tasks of the requested figures found done, or not needed (kept)
+};
+
+// The result points into `needs` and `beside_fig11`.
+std::vector<ScenePending> pending_work(const CampaignOptions& options,
+                                       const std::vector<SceneNeeds>& needs,
+                                       const std::vector<SceneNeeds>& beside_fig11) {
+    const int groups = sizes_for(options.scale).groups;
+    std::vector<ScenePending> pending;
+    for (const SceneNeeds& all : needs) {
+        ScenePending p;
+        p.runs = &all;
+        if (std::filesystem::exists(base_path(options.out, all.name)) &&
+            read_fig11_result(options, all.name)) {
+            p.kept = true;
+            auto other = std::find_if(beside_fig11.begin(), beside_fig11.end(),
+                                      [&](const SceneNeeds& o) { return o.name == all.name; });
+            p.runs = other == beside_fig11.end() ? nullptr : &*other;
+            p.skipped += realization_tasks(all) - (p.runs ? realization_tasks(*p.runs) : 0);
+        }
+        if (p.runs) {
+            p.master = !master_complete(options.out, all.name, groups);
+            for (const auto& [kind, count] : realization_counts(*p.runs))
+                for (int i = 0; i < count; ++i) {
+                    bool present = false;
+                    try {
+                        present = read_realization(realization_path(options.out, all.name, kind, i))
+                                      .has_value();
+                    } catch (const ConfigError&) {
+                        present = false; // a damaged file is run again
+                    }
+                    if (present)
+                        ++p.skipped;
+                    else
+                        p.realizations.emplace_back(kind, i);
+                }
+        }
+        if (!p.master) ++p.skipped;
+        pending.push_back(std::move(p));
+    }
+    return pending;
+}
+
+} // namespace
+
+std::string campaign_status(const CampaignOptions& options, double events_per_second,
+                            const std::string& rate_source) {
+    const ScaleSizes sizes = sizes_for(options.scale);
+    const std::vector<SceneNeeds> needs = campaign_needs(options.scale, options.figures);
+    const std::vector<SceneNeeds> beside_fig11 = needs_beside_fig11(options);
+    const auto pending = pending_work(options, needs, beside_fig11);
+    std::ostringstream text;
+    char line[160];
+    std::size_t tasks_left = 0;
+    double events_left = 0.0;
+    for (std::size_t k = 0; k < needs.size(); ++k) {
+        const ScenePending& p = pending[k];
+        text << needs[k].name << ":";
+        if (p.kept) text << " Fig. 11 result kept;";
+        if (!p.runs) {
+            text << " nothing to run\n";
+            continue;
+        }
+        // Per c/g as the master measured it, or the planning guess before it ran.
+        double per_time_scale =
+            sizes.particles * guessed_events_per_time_scale(needs[k].restitution, needs[k].gravity,
+                                                            sizes.particles / sizes.width);
+        if (std::filesystem::exists(base_path(options.out, needs[k].name)))
+            per_time_scale =
+                measured_events_per_time_scale(read_base_state(options.out, needs[k].name));
+        double scene_events = p.master ? expected_master_events(sizes, *p.runs) : 0.0;
+        text << " master " << (p.master ? "to run" : "done");
+        for (const auto& [kind, count] : realization_counts(*p.runs)) {
+            if (count == 0) continue;
+            const auto missing = std::count_if(p.realizations.begin(), p.realizations.end(),
+                                               [&](const auto& r) { return r.first == kind; });
+            scene_events += missing * realization_time_scales(sizes, kind) * per_time_scale;
+            text << ", " << kind << " " << count - missing << "/" << count;
+        }
+        tasks_left += p.realizations.size() + (p.master ? 1 : 0);
+        events_left += scene_events;
+        std::snprintf(line, sizeof line, "; left ~%.2g events\n", scene_events);
+        text << line;
+    }
+    std::snprintf(line, sizeof line, "left: %zu tasks, ~%.3g events: ~%.1f h at %.3g events/s (",
+                  tasks_left, events_left, events_left / events_per_second / 3600,
+                  events_per_second);
+    text << line << rate_source << ")\n";
+    return text.str();
+}
+
 CampaignTotals run_campaign(const CampaignOptions& options) {
     const auto start = Clock::now();
     const ScaleSizes sizes = sizes_for(options.scale);
     const std::vector<SceneNeeds> needs = campaign_needs(options.scale, options.figures);
     CampaignTotals totals;
-    // Expected events of a master trajectory (for the order and the ETA): the r -> 1 columns
-    // cost several times more per c/g.
-    auto master_work = [&](const SceneNeeds& n) {
-        const double time_scales = sizes.equilibration + 2 * sizes.check_window +
-                                   (sizes.groups - 1) * sizes.ladder_spacing;
-        return time_scales * sizes.particles *
-               guessed_events_per_time_scale(n.restitution, n.gravity,
-                                             sizes.particles / sizes.width);
-    };
+    auto master_work = [&](const SceneNeeds& n) { return expected_master_events(sizes, n); };
 
     // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
     std::vector<Task> masters, ready, later; // ready: realizations of scenes with a master
     const std::vector<SceneNeeds> beside_fig11 = needs_beside_fig11(options);
-    for (const SceneNeeds& all : needs) {
-        // A scene whose Fig. 11 result is kept runs only what the other figures need of it.
-        const SceneNeeds* n = &all;
-        if (std::filesystem::exists(base_path(options.out, all.name)) &&
-            read_fig11_result(options, all.name)) {
-            auto other = std::find_if(beside_fig11.begin(), beside_fig11.end(),
-                                      [&](const SceneNeeds& o) { return o.name == all.name; });
-            if (other == beside_fig11.end()) {
-                totals.tasks_skipped += 1 + realization_tasks(all);
-                continue;
-            }
-            totals.tasks_skipped += realization_tasks(all) - realization_tasks(*other);
-            n = &*other;
-        }
-        const bool mastered = master_complete(options.out, n->name, sizes.groups);
-        if (mastered)
-            ++totals.tasks_skipped;
-        else
-            masters.push_back({n, "master", 0});
-        for (const auto& [kind, count] : realization_counts(*n))
-            for (int i = 0; i < count; ++i) {
-                bool present = false;
-                try {
-                    present = read_realization(realization_path(options.out, n->name, kind, i))
-                                  .has_value();
-                } catch (const ConfigError&) {
-                    present = false; // a damaged file is run again
-                }
-                if (present)
-                    ++totals.tasks_skipped;
-                else
-                    (mastered ? ready : later).push_back({n, kind, i});
-            }
+    for (const ScenePending& p : pending_work(options, needs, beside_fig11)) {
+        totals.tasks_skipped += p.skipped;
+        if (p.master) masters.push_back({p.runs, "master", 0});
+        for (const auto& [kind, index] : p.realizations)
+            (p.master ? later : ready).push_back({p.runs, kind, index});
     }
     // Longest master first, so that the last to finish is a short one.
     std::stable_sort(masters.begin(), masters.end(), [&](const Task& a, const Task& b) {
@@ -471,15 +556,14 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     auto measure_masters = [&](const std::vector<Task>& tasks) {
         for (const Task& task : tasks)
             if (!events_per_time_scale.count(task.needs->name)) {
-                const BaseState base = read_base_state(options.out, task.needs->name);
                 events_per_time_scale[task.needs->name] =
-                    base.events / std::max(base.master_time / base.time_scale, 1e-300);
+                    measured_events_per_time_scale(read_base_state(options.out, task.needs->name));
             }
     };
     auto work = [&](const Task& task) {
         if (task.kind == "master") return master_work(*task.needs);
-        const double record = record_samples(sizes, task.kind) / sizes.samples_per_time_scale;
-        return (sizes.decorrelation + record) * events_per_time_scale.at(task.needs->name);
+        return realization_time_scales(sizes, task.kind) *
+               events_per_time_scale.at(task.needs->name);
     };
     auto run = [&](const Task& task) {
         if (task.kind == "master") return run_base_task(*task.needs, sizes, options);

@@ -72,8 +72,8 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
 // Fig. 11's result for one scene (its panel, claims and T_eff / T), written to the scene's folder
 // when its ensembles are reduced complete. It is small, where the realization files it comes
 // from are ~45 MB per scene at paper scale: kept in golden_data, it lets a campaign that lost
-// its folder (a replaced machine) go on with the other scenes. A scene that no requested figure
-// but Fig. 11 needs, and whose result is kept, is not run again.
+// its folder (a replaced machine) go on with the other scenes. A scene whose result is kept runs
+// only what the other requested figures need of it (nothing for Fig. 11 alone).
 std::string fig11_result_path(const std::string& out, const std::string& scene);
 // Bumped when the Fig. 11 reduction changes what it computes: results kept by an older one are
 // then reduced again (or, without their realizations, left pending).
@@ -91,6 +91,12 @@ struct CampaignTotals {
     double events = 0.0, wall_seconds = 0.0;
     int tasks_run = 0, tasks_skipped = 0;
 };
+
+// What is done and what is left of the campaign, a line per scene and a total (realizations
+// present of each kind, the master, kept Fig. 11 results; the expected events left, in hours at
+// `events_per_second`, whose origin `rate_source` names). Reads the folder, runs nothing.
+std::string campaign_status(const CampaignOptions& options, double events_per_second,
+                            const std::string& rate_source);
 
 // Runs (or resumes) every task of the campaign on this rank; returns after all ranks finished.
 CampaignTotals run_campaign(const CampaignOptions& options);

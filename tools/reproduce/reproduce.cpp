@@ -32,6 +32,13 @@
 namespace gfdr::reproduce {
 namespace {
 
+// Events per second per thread, two threads on 2 cores: 3.5e6 on the N = 500 preview columns
+// (2026-12-15), 2.2e6 on the N = 5000 paper columns at g = 1e-3, whose state no longer fits the
+// cache (2026-12-17; a later machine of the same kind). For estimates before a run measures it.
+double events_per_thread_second(CampaignScale scale) {
+    return scale == CampaignScale::paper ? 2.2e6 : 3.5e6;
+}
+
 bool holds_figure(const std::vector<FigureOutput>& figures, int figure) {
     return std::any_of(figures.begin(), figures.end(),
                        [&](const FigureOutput& f) { return f.figure == figure; });
@@ -334,7 +341,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     app.add_option("--threads", options.threads, "OpenMP threads per process")
         ->check(CLI::Range(1, 1024));
     app.add_option("--seed", options.seed, "seed of every stream");
-    bool no_plots = false, keep_earlier = false;
+    bool no_plots = false, keep_earlier = false, status = false;
     app.add_flag("--quiet", options.quiet, "no progress on stderr");
     app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
     app.add_flag("--report-only", options.report_only,
@@ -344,6 +351,10 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
                  "with --report-only: a requested figure that cannot be reduced keeps the "
                  "figN.json and claims an earlier reduction wrote into the folder (REPORT.md "
                  "names it)");
+    app.add_flag("--status", status,
+                 "run nothing: print what is done and what is left of the campaign in --out, "
+                 "per scene, with the events left and the hours they take at the planning rate "
+                 "on --threads threads");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -359,12 +370,6 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     options.rank = rank;
     options.ranks = ranks;
     options.barrier = barrier;
-    try {
-        std::filesystem::create_directories(out);
-    } catch (const std::filesystem::filesystem_error& e) {
-        throw ConfigError("--out " + out + ": cannot create the campaign folder (" +
-                          e.code().message() + ")");
-    }
     // A campaign folder belongs to one scale and seed: mixing would silently combine ensembles.
     const std::string stamp_path = out + "/campaign.json";
     const nlohmann::json stamp{{"scale", scale}, {"seed", options.seed}};
@@ -377,6 +382,21 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
             return 2;
         }
     }
+    if (status) {
+        if (options.report_only || keep_earlier)
+            throw ConfigError("--status: not with --report-only or --keep-earlier");
+        if (!std::filesystem::exists(stamp_path))
+            throw ConfigError("--status: " + stamp_path + " is missing (no campaign in " + out +
+                              ")");
+        if (rank != 0) return 0;
+        const double rate = events_per_thread_second(options.scale) * options.threads * ranks;
+        std::printf("%s", campaign_status(options, rate,
+                                          "the planning rate per thread x " +
+                                              std::to_string(options.threads) + " threads x " +
+                                              std::to_string(ranks) + " ranks")
+                              .c_str());
+        return 0;
+    }
     if (options.report_only) {
         if (!std::filesystem::exists(stamp_path))
             throw ConfigError("--report-only: " + stamp_path + " is missing (no campaign in " +
@@ -385,6 +405,12 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
         return write_outputs(options, nullptr, figures, no_plots, keep_earlier);
     }
     if (keep_earlier) throw ConfigError("--keep-earlier: only with --report-only");
+    try {
+        std::filesystem::create_directories(out);
+    } catch (const std::filesystem::filesystem_error& e) {
+        throw ConfigError("--out " + out + ": cannot create the campaign folder (" +
+                          e.code().message() + ")");
+    }
     barrier();
     if (rank == 0) {
         write_file_atomically(stamp_path, stamp.dump() + "\n");
@@ -413,11 +439,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
                 scene_time_scales * s.particles *
                 guessed_events_per_time_scale(n.restitution, n.gravity, s.particles / s.width);
         }
-        // Events per second per thread, two threads on 2 cores: 3.5e6 on the N = 500 preview
-        // columns (2026-12-15), 2.2e6 on the N = 5000 paper columns at g = 1e-3, whose state
-        // no longer fits the cache (2026-12-17; a later machine of the same kind).
-        const double rate = options.scale == CampaignScale::paper ? 2.2e6 : 3.5e6;
-        const double cpu_seconds = events / rate;
+        const double cpu_seconds = events / events_per_thread_second(options.scale);
         std::fprintf(stderr,
                      "[reproduce] %s scale: %zu scenes, %.3g c/g of simulated time, ~%.2g events, "
                      "estimated %.2g CPU hours for the whole campaign (%.2g h of wall time on %d "

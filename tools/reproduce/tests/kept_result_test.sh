@@ -58,6 +58,32 @@ restored_as_full() { # restored_as_full FOLDER: kept scenes not run, the rest as
   [ "$(events_of "$work/full")" = "$(events_of "$1")" ] ||
     { echo "campaign_events: $(events_of "$work/full") from the files, $(events_of "$1") with kept results" >&2; exit 1; }
 }
+# --status reads the same listing the run uses: of the rebuilt folder, the kept scenes need
+# nothing and the lost one its master and all its realizations; of the full folder without its
+# kept results, nothing, and one task once a realization file is removed. It writes nothing.
+status() { "$reproduce" --scale tiny --figure 11 --status --out "$1"; }
+status "$work/interim" > "$work/status.txt"
+grep -q "^$kept: Fig. 11 result kept; nothing to run$" "$work/status.txt" &&
+  grep -q "^$rerun: master to run, stationary 0/" "$work/status.txt" ||
+  { echo "--status of the rebuilt folder:" >&2; cat "$work/status.txt" >&2; exit 1; }
+cp -r "$work/full" "$work/one_less"
+rm "$work"/one_less/scenes/*/fig11.json
+status "$work/one_less" > "$work/status.txt"
+grep -q "^left: 0 tasks" "$work/status.txt" ||
+  { echo "--status: the full folder has work left" >&2; cat "$work/status.txt" >&2; exit 1; }
+rm "$work/one_less/scenes/$rerun/plus_3.bin"
+files() { (cd "$1" && find . -type f -exec md5sum {} + | sort); }
+before=$(files "$work/one_less")
+status "$work/one_less" > "$work/status.txt"
+[ "$(files "$work/one_less")" = "$before" ] || { echo "--status wrote into the campaign folder" >&2; exit 1; }
+grep -q "^$rerun: master done, stationary 12/12, plus 11/12, minus 12/12; left" "$work/status.txt" &&
+  grep -q "^left: 1 tasks" "$work/status.txt" ||
+  { echo "--status with one realization removed:" >&2; cat "$work/status.txt" >&2; exit 1; }
+status_exit=0
+"$reproduce" --scale tiny --status --out "$work/none" 2>/dev/null || status_exit=$?
+[ "$status_exit" = 2 ] && [ ! -e "$work/none" ] || { echo "--status without a campaign: exit $status_exit" >&2; exit 1; }
+echo "--status: what is left, as the run lists it"
+
 rebuild "$work/restored"
 "$reproduce" "${args[@]}" --out "$work/restored"
 restored_as_full "$work/restored"
