@@ -227,9 +227,11 @@ struct Task {
 class Progress {
   public:
     Progress(bool quiet, std::string stage) : quiet_(quiet), stage_(std::move(stage)) {}
-    void start(std::size_t tasks, double work) {
+    // `later_work`: what follows this stage (joins the ETA).
+    void start(std::size_t tasks, double work, double later_work) {
         total_ = tasks;
         total_work_ = work;
+        later_work_ = later_work;
         start_ = Clock::now();
     }
     void done(double events, double work) {
@@ -240,7 +242,7 @@ class Progress {
         const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
         if (quiet_ || (elapsed - last_ < 2.0 && done_ < total_)) return;
         last_ = elapsed;
-        const double eta = elapsed / std::max(work_, 1e-300) * (total_work_ - work_);
+        const double eta = elapsed / std::max(work_, 1e-300) * (total_work_ - work_ + later_work_);
         std::fprintf(stderr, "[reproduce] %s: %zu / %zu tasks, %.3g events/s, ETA %.0f s\n",
                      stage_.c_str(), done_, total_, events_ / std::max(elapsed, 1e-9), eta);
     }
@@ -250,16 +252,16 @@ class Progress {
     bool quiet_;
     std::string stage_;
     std::size_t total_ = 0, done_ = 0;
-    double total_work_ = 0, work_ = 0, events_ = 0, last_ = -1e9;
+    double total_work_ = 0, later_work_ = 0, work_ = 0, events_ = 0, last_ = -1e9;
     Clock::time_point start_ = Clock::now();
     std::mutex mutex_;
 };
 
 // Runs `run(task)` for this rank's share of `tasks` on `threads` OpenMP threads; `work(task)`
-// is its expected cost (for the ETA).
+// is its expected cost (for the ETA, with `later_work` of this rank's stages to come).
 template <class T, class Run, class Work>
 void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Progress& progress,
-               Run run, Work work) {
+               Run run, Work work, double later_work) {
     std::vector<const T*> mine;
     double total_work = 0.0;
     for (std::size_t k = 0; k < tasks.size(); ++k)
@@ -267,7 +269,7 @@ void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Prog
             mine.push_back(&tasks[k]);
             total_work += work(tasks[k]);
         }
-    progress.start(mine.size(), total_work);
+    progress.start(mine.size(), total_work, later_work);
     std::exception_ptr failure;
     std::mutex failure_mutex;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(options.threads)
@@ -470,6 +472,26 @@ std::vector<ScenePending> pending_work(const CampaignOptions& options,
     return pending;
 }
 
+// Events per c/g of a realization of the scene: as its master measured them, or the planning
+// guess before the master ran.
+double events_per_time_scale_of(const std::string& out, const ScaleSizes& sizes,
+                                const SceneNeeds& needs) {
+    if (std::filesystem::exists(base_path(out, needs.name)))
+        return measured_events_per_time_scale(read_base_state(out, needs.name));
+    return sizes.particles * guessed_events_per_time_scale(needs.restitution, needs.gravity,
+                                                           sizes.particles / sizes.width);
+}
+
+// The expected events of what is left of one scene (its master and missing realizations).
+double events_left_in(const std::string& out, const ScaleSizes& sizes, const ScenePending& p) {
+    if (!p.runs) return 0.0;
+    double events = p.master ? expected_master_events(sizes, *p.runs) : 0.0;
+    const double per_time_scale = events_per_time_scale_of(out, sizes, *p.runs);
+    for (const auto& kind_index : p.realizations)
+        events += realization_time_scales(sizes, kind_index.first) * per_time_scale;
+    return events;
+}
+
 } // namespace
 
 std::string campaign_status(const CampaignOptions& options, double events_per_second,
@@ -490,22 +512,22 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
             text << " nothing to run\n";
             continue;
         }
-        // Per c/g as the master measured it, or the planning guess before it ran.
-        double per_time_scale =
-            sizes.particles * guessed_events_per_time_scale(needs[k].restitution, needs[k].gravity,
-                                                            sizes.particles / sizes.width);
-        if (std::filesystem::exists(base_path(options.out, needs[k].name)))
-            per_time_scale =
-                measured_events_per_time_scale(read_base_state(options.out, needs[k].name));
-        double scene_events = p.master ? expected_master_events(sizes, *p.runs) : 0.0;
-        text << " master " << (p.master ? "to run" : "done");
+        text << " master ";
+        if (p.master) {
+            int states = 0; // branch states laid out so far (a killed master resumes there)
+            for (int group = 0; group < sizes.groups; ++group)
+                states += std::filesystem::exists(state_path(options.out, needs[k].name, group));
+            text << "to run (branch states " << states << "/" << sizes.groups << ")";
+        } else {
+            text << "done";
+        }
         for (const auto& [kind, count] : realization_counts(*p.runs)) {
             if (count == 0) continue;
             const auto missing = std::count_if(p.realizations.begin(), p.realizations.end(),
                                                [&](const auto& r) { return r.first == kind; });
-            scene_events += missing * realization_time_scales(sizes, kind) * per_time_scale;
             text << ", " << kind << " " << count - missing << "/" << count;
         }
+        const double scene_events = events_left_in(options.out, sizes, p);
         tasks_left += p.realizations.size() + (p.master ? 1 : 0);
         events_left += scene_events;
         std::snprintf(line, sizeof line, "; left ~%.2g events\n", scene_events);
@@ -523,21 +545,60 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     const ScaleSizes sizes = sizes_for(options.scale);
     const std::vector<SceneNeeds> needs = campaign_needs(options.scale, options.figures);
     CampaignTotals totals;
-    auto master_work = [&](const SceneNeeds& n) { return expected_master_events(sizes, n); };
 
     // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
-    std::vector<Task> masters, ready, later; // ready: realizations of scenes with a master
+    // Scenes whose master is done come first, then the cheapest: a campaign spread over sittings
+    // completes (and keeps: fig11.json) whole scenes early.
     const std::vector<SceneNeeds> beside_fig11 = needs_beside_fig11(options);
-    for (const ScenePending& p : pending_work(options, needs, beside_fig11)) {
+    std::vector<ScenePending> scenes;
+    for (ScenePending& p : pending_work(options, needs, beside_fig11)) {
         totals.tasks_skipped += p.skipped;
-        if (p.master) masters.push_back({p.runs, "master", 0});
-        for (const auto& [kind, index] : p.realizations)
-            (p.master ? later : ready).push_back({p.runs, kind, index});
+        if (p.runs && (p.master || !p.realizations.empty())) scenes.push_back(std::move(p));
     }
-    // Longest master first, so that the last to finish is a short one.
-    std::stable_sort(masters.begin(), masters.end(), [&](const Task& a, const Task& b) {
-        return master_work(*a.needs) > master_work(*b.needs);
+    std::vector<double> cost;
+    for (const ScenePending& p : scenes) cost.push_back(events_left_in(options.out, sizes, p));
+    std::vector<std::size_t> order(scenes.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return std::make_pair(scenes[a].master, cost[a]) <
+               std::make_pair(scenes[b].master, cost[b]);
     });
+
+    // Stages, each ended by a barrier: a stage runs the realizations of one scene whose master
+    // is done beside the next master, so that a master's long single trajectory fills one
+    // thread while the others work; when no scene is ready, as many masters as there are
+    // threads in all.
+    std::vector<std::vector<Task>> stages;
+    {
+        std::vector<bool> ready(order.size());
+        for (std::size_t k = 0; k < order.size(); ++k) ready[k] = !scenes[order[k]].master;
+        const auto workers = static_cast<std::size_t>(options.threads * options.ranks);
+        std::size_t next_master = 0;
+        for (std::size_t next = 0; next < order.size();) {
+            if (ready[next] && scenes[order[next]].realizations.empty()) { // a master alone
+                ++next;
+                continue;
+            }
+            std::vector<Task> stage;
+            std::vector<std::size_t> mastered;
+            const bool realizations = ready[next];
+            for (; next_master < order.size() && mastered.size() < (realizations ? 1 : workers);
+                 ++next_master)
+                if (!ready[next_master]) {
+                    stage.push_back({scenes[order[next_master]].runs, "master", 0});
+                    mastered.push_back(next_master);
+                }
+            if (realizations) {
+                const ScenePending& p = scenes[order[next]];
+                for (const auto& [kind, index] : p.realizations)
+                    stage.push_back({p.runs, kind, index});
+                ++next;
+            }
+            for (std::size_t k : mastered) ready[k] = true;
+            stages.push_back(std::move(stage));
+        }
+    }
+
     // Branch states are read once per scene and group, by whichever thread needs one first.
     std::map<std::pair<std::string, int>, EngineState> states;
     std::mutex states_mutex;
@@ -550,20 +611,16 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
                      .first;
         return it->second;
     };
-    // A realization's expected events: its c/g times its scene's events per c/g on the master
-    // trajectory (read when the master is done).
-    std::map<std::string, double> events_per_time_scale;
-    auto measure_masters = [&](const std::vector<Task>& tasks) {
-        for (const Task& task : tasks)
-            if (!events_per_time_scale.count(task.needs->name)) {
-                events_per_time_scale[task.needs->name] =
-                    measured_events_per_time_scale(read_base_state(options.out, task.needs->name));
-            }
+    // A task's expected events (for the ETA): a realization's c/g times its scene's events per
+    // c/g, measured on the master trajectory once it is done (read again before each stage).
+    std::map<std::string, double> per_time_scale;
+    auto measure = [&] {
+        for (const ScenePending& p : scenes)
+            per_time_scale[p.runs->name] = events_per_time_scale_of(options.out, sizes, *p.runs);
     };
     auto work = [&](const Task& task) {
-        if (task.kind == "master") return master_work(*task.needs);
-        return realization_time_scales(sizes, task.kind) *
-               events_per_time_scale.at(task.needs->name);
+        if (task.kind == "master") return expected_master_events(sizes, *task.needs);
+        return realization_time_scales(sizes, task.kind) * per_time_scale.at(task.needs->name);
     };
     auto run = [&](const Task& task) {
         if (task.kind == "master") return run_base_task(*task.needs, sizes, options);
@@ -580,21 +637,26 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         return static_cast<double>(r.counts_end.events);
     };
     options.barrier();
-    // The masters still to run, with the realizations of the scenes whose master is done filling
-    // the threads a long master would leave idle; then the realizations of the new masters.
-    measure_masters(ready);
-    std::vector<Task> first = masters;
-    first.insert(first.end(), ready.begin(), ready.end());
-    Progress first_progress(options.quiet, masters.empty() ? "realizations"
-                                                           : "stationary states and realizations");
-    run_share(first, options, first_progress, run, work);
-    options.barrier();
-    measure_masters(later);
-    Progress later_progress(options.quiet, "realizations");
-    run_share(later, options, later_progress, run, work);
-    options.barrier();
-    totals.tasks_run = static_cast<int>(first.size() + later.size());
-    totals.events = first_progress.events() + later_progress.events();
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+        measure();
+        // This rank's work in the stages after this one, for the ETA of the whole campaign.
+        double later_work = 0.0;
+        for (std::size_t j = k + 1; j < stages.size(); ++j)
+            for (std::size_t t = 0; t < stages[j].size(); ++t)
+                if (static_cast<int>(t % static_cast<std::size_t>(options.ranks)) == options.rank)
+                    later_work += work(stages[j][t]);
+        std::string label =
+            "stage " + std::to_string(k + 1) + " of " + std::to_string(stages.size());
+        for (const Task& task : stages[k])
+            if (task.kind == "master") label += ", master of " + task.needs->name;
+        if (stages[k].back().kind != "master")
+            label += ", realizations of " + stages[k].back().needs->name;
+        Progress progress(options.quiet, label);
+        run_share(stages[k], options, progress, run, work, later_work);
+        options.barrier();
+        totals.tasks_run += static_cast<int>(stages[k].size());
+        totals.events += progress.events();
+    }
     totals.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return totals;
 }

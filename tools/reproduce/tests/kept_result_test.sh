@@ -64,7 +64,7 @@ restored_as_full() { # restored_as_full FOLDER: kept scenes not run, the rest as
 status() { "$reproduce" --scale tiny --figure 11 --status --out "$1"; }
 status "$work/interim" > "$work/status.txt"
 grep -q "^$kept: Fig. 11 result kept; nothing to run$" "$work/status.txt" &&
-  grep -q "^$rerun: master to run, stationary 0/" "$work/status.txt" ||
+  grep -q "^$rerun: master to run (branch states 0/6), stationary 0/" "$work/status.txt" ||
   { echo "--status of the rebuilt folder:" >&2; cat "$work/status.txt" >&2; exit 1; }
 cp -r "$work/full" "$work/one_less"
 rm "$work"/one_less/scenes/*/fig11.json
