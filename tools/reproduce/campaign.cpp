@@ -547,7 +547,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     CampaignTotals totals;
 
     // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
-    // Scenes whose master is done come first, then the cheapest: a campaign spread over sittings
+    // The cheapest scene (by expected events left) first: a campaign spread over sittings
     // completes (and keeps: fig11.json) whole scenes early.
     const std::vector<SceneNeeds> beside_fig11 = needs_beside_fig11(options);
     std::vector<ScenePending> scenes;
@@ -559,15 +559,13 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     for (const ScenePending& p : scenes) cost.push_back(events_left_in(options.out, sizes, p));
     std::vector<std::size_t> order(scenes.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return std::make_pair(scenes[a].master, cost[a]) <
-               std::make_pair(scenes[b].master, cost[b]);
-    });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return cost[a] < cost[b]; });
 
-    // Stages, each ended by a barrier: a stage runs the realizations of one scene whose master
-    // is done beside the next master, so that a master's long single trajectory fills one
-    // thread while the others work; when no scene is ready, as many masters as there are
-    // threads in all.
+    // Stages, each ended by a barrier: a stage runs the realizations of the next scene, once its
+    // master is done, beside the next master, so that a master's long single trajectory fills
+    // one thread while the others work; when the next scene's master is not done, that master
+    // and the following ones, as many as there are threads in all.
     std::vector<std::vector<Task>> stages;
     {
         std::vector<bool> ready(order.size());
