@@ -158,6 +158,8 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
     nlohmann::json base = nlohmann::json::parse(in);
     const double time_scale = base.at("time_scale");
     double master_time = 0.0, master_events = 0.0;
+    const auto rungs_start = Clock::now();
+    double rung_events = 0.0; // of the rungs run here (for the rate)
     for (int group = 1; group < sizes.groups; ++group) {
         if (std::filesystem::exists(state_path(options.out, needs.name, group)) &&
             std::filesystem::exists(realization_path(options.out, needs.name, "rung", group)))
@@ -168,8 +170,19 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
                                       time_scale / sizes.samples_per_time_scale,
                                       master.profile_bin_width, master.width);
         events += static_cast<double>(rung.counts_end.events - rung.counts_start.events);
+        rung_events += static_cast<double>(rung.counts_end.events - rung.counts_start.events);
         write_realization(realization_path(options.out, needs.name, "rung", group), rung);
         write_checkpoint(state_path(options.out, needs.name, group), master, engine);
+        // A master is one long trajectory (tens of minutes at paper scale): progress per rung.
+        if (!options.quiet) {
+            const double seconds =
+                std::chrono::duration<double>(Clock::now() - rungs_start).count();
+            std::fprintf(stderr,
+                         "[reproduce] master of %s: branch state %d / %d laid out (t = %.4g c/g), "
+                         "%.3g events/s\n",
+                         needs.name.c_str(), group + 1, sizes.groups, engine.time() / time_scale,
+                         rung_events / std::max(seconds, 1e-9));
+        }
     }
     {
         const Engine last(
@@ -402,13 +415,27 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
 
 namespace {
 
-// Expected events of a master trajectory (for the order and the ETA): the r -> 1 columns cost
-// several times more per c/g.
-double expected_master_events(const ScaleSizes& sizes, const SceneNeeds& n) {
-    const double time_scales =
-        sizes.equilibration + 2 * sizes.check_window + (sizes.groups - 1) * sizes.ladder_spacing;
+// Branch states of the scene's master laid out so far, each with its rung (a killed master
+// resumes after the last).
+int branch_states_laid_out(const std::string& out, const std::string& scene, int groups) {
+    int states = 0;
+    while (states < groups && std::filesystem::exists(state_path(out, scene, states)) &&
+           (states == 0 || std::filesystem::exists(realization_path(out, scene, "rung", states))))
+        ++states;
+    return states;
+}
+
+// Expected events of what is left of a master trajectory with `states` branch states laid out
+// (for the order and the ETA): the r -> 1 columns cost several times more per c/g.
+double expected_master_events(const ScaleSizes& sizes, const SceneNeeds& n, int states) {
+    const double time_scales = (states == 0 ? sizes.equilibration + 2 * sizes.check_window : 0.0) +
+                               (sizes.groups - std::max(states, 1)) * sizes.ladder_spacing;
     return time_scales * sizes.particles *
            guessed_events_per_time_scale(n.restitution, n.gravity, sizes.particles / sizes.width);
+}
+double expected_master_events(const std::string& out, const ScaleSizes& sizes,
+                              const SceneNeeds& n) {
+    return expected_master_events(sizes, n, branch_states_laid_out(out, n.name, sizes.groups));
 }
 
 // Events per c/g of the scene's master trajectory (a realization's cost per c/g).
@@ -485,7 +512,7 @@ double events_per_time_scale_of(const std::string& out, const ScaleSizes& sizes,
 // The expected events of what is left of one scene (its master and missing realizations).
 double events_left_in(const std::string& out, const ScaleSizes& sizes, const ScenePending& p) {
     if (!p.runs) return 0.0;
-    double events = p.master ? expected_master_events(sizes, *p.runs) : 0.0;
+    double events = p.master ? expected_master_events(out, sizes, *p.runs) : 0.0;
     const double per_time_scale = events_per_time_scale_of(out, sizes, *p.runs);
     for (const auto& kind_index : p.realizations)
         events += realization_time_scales(sizes, kind_index.first) * per_time_scale;
@@ -514,10 +541,9 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
         }
         text << " master ";
         if (p.master) {
-            int states = 0; // branch states laid out so far (a killed master resumes there)
-            for (int group = 0; group < sizes.groups; ++group)
-                states += std::filesystem::exists(state_path(options.out, needs[k].name, group));
-            text << "to run (branch states " << states << "/" << sizes.groups << ")";
+            text << "to run (branch states "
+                 << branch_states_laid_out(options.out, needs[k].name, sizes.groups) << "/"
+                 << sizes.groups << ")";
         } else {
             text << "done";
         }
@@ -611,13 +637,16 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     };
     // A task's expected events (for the ETA): a realization's c/g times its scene's events per
     // c/g, measured on the master trajectory once it is done (read again before each stage).
-    std::map<std::string, double> per_time_scale;
+    // A master's, from the branch states it has left to lay out at the start of the stage.
+    std::map<std::string, double> per_time_scale, master_left;
     auto measure = [&] {
-        for (const ScenePending& p : scenes)
+        for (const ScenePending& p : scenes) {
             per_time_scale[p.runs->name] = events_per_time_scale_of(options.out, sizes, *p.runs);
+            master_left[p.runs->name] = expected_master_events(options.out, sizes, *p.runs);
+        }
     };
     auto work = [&](const Task& task) {
-        if (task.kind == "master") return expected_master_events(sizes, *task.needs);
+        if (task.kind == "master") return master_left.at(task.needs->name);
         return realization_time_scales(sizes, task.kind) * per_time_scale.at(task.needs->name);
     };
     auto run = [&](const Task& task) {
