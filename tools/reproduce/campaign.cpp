@@ -594,9 +594,16 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     // and the following ones, as many as there are threads in all.
     std::vector<std::vector<Task>> stages;
     {
+        // Masters alone (Figs. 1-4 need no realizations): all in one stage, none waits for
+        // another to finish, the longest first so that the last to finish is a short one.
+        const bool masters_only = std::all_of(scenes.begin(), scenes.end(),
+                                              [](const auto& p) { return p.realizations.empty(); });
+        if (masters_only) std::reverse(order.begin(), order.end());
         std::vector<bool> ready(order.size());
         for (std::size_t k = 0; k < order.size(); ++k) ready[k] = !scenes[order[k]].master;
-        const auto workers = static_cast<std::size_t>(options.threads * options.ranks);
+        const std::size_t workers = masters_only
+                                        ? scenes.size()
+                                        : static_cast<std::size_t>(options.threads * options.ranks);
         std::size_t next_master = 0;
         for (std::size_t next = 0; next < order.size();) {
             if (ready[next] && scenes[order[next]].realizations.empty()) { // a master alone
@@ -674,8 +681,10 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
                     later_work += work(stages[j][t]);
         std::string label =
             "stage " + std::to_string(k + 1) + " of " + std::to_string(stages.size());
-        for (const Task& task : stages[k])
-            if (task.kind == "master") label += ", master of " + task.needs->name;
+        const auto masters = std::count_if(stages[k].begin(), stages[k].end(),
+                                           [](const Task& t) { return t.kind == "master"; });
+        if (masters == 1) label += ", master of " + stages[k].front().needs->name;
+        if (masters > 1) label += ", " + std::to_string(masters) + " masters";
         if (stages[k].back().kind != "master")
             label += ", realizations of " + stages[k].back().needs->name;
         Progress progress(options.quiet, label);
