@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -253,19 +254,31 @@ class Progress {
         events_ += events;
         work_ += work;
         const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+        // The rate over the last completions, not since the stage began: a campaign paused
+        // (kill -STOP) shows the right rate again a few tasks after it resumes.
+        recent_.push_back({elapsed, work_, events_});
+        if (recent_.size() > recent_tasks) recent_.pop_front();
         if (quiet_ || (elapsed - last_ < 2.0 && done_ < total_)) return;
         last_ = elapsed;
-        const double eta = elapsed / std::max(work_, 1e-300) * (total_work_ - work_ + later_work_);
+        const Mark from = recent_.size() > 1 ? recent_.front() : Mark{0.0, 0.0, 0.0};
+        const double span = std::max(elapsed - from.elapsed, 1e-9);
+        const double eta =
+            span / std::max(work_ - from.work, 1e-300) * (total_work_ - work_ + later_work_);
         std::fprintf(stderr, "[reproduce] %s: %zu / %zu tasks, %.3g events/s, ETA %.0f s\n",
-                     stage_.c_str(), done_, total_, events_ / std::max(elapsed, 1e-9), eta);
+                     stage_.c_str(), done_, total_, (events_ - from.events) / span, eta);
     }
     double events() const { return events_; }
 
   private:
+    struct Mark {
+        double elapsed, work, events; // at a completion, since the stage began
+    };
+    static constexpr std::size_t recent_tasks = 32;
     bool quiet_;
     std::string stage_;
     std::size_t total_ = 0, done_ = 0;
     double total_work_ = 0, later_work_ = 0, work_ = 0, events_ = 0, last_ = -1e9;
+    std::deque<Mark> recent_;
     Clock::time_point start_ = Clock::now();
     std::mutex mutex_;
 };
