@@ -202,15 +202,21 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
     return events;
 }
 
+// Branch states of the scene's master laid out so far, each with its rung (a killed master
+// resumes after the last).
+int branch_states_laid_out(const std::string& out, const std::string& scene, int groups) {
+    int states = 0;
+    while (states < groups && std::filesystem::exists(state_path(out, scene, states)) &&
+           (states == 0 || std::filesystem::exists(realization_path(out, scene, "rung", states))))
+        ++states;
+    return states;
+}
+
 // The master's files are all there: base.json, every branch state and rung (a folder rebuilt
 // from golden_data holds base.json alone).
 bool master_complete(const std::string& out, const std::string& scene, int groups) {
-    if (!std::filesystem::exists(base_path(out, scene))) return false;
-    for (int group = 0; group < groups; ++group)
-        if (!std::filesystem::exists(state_path(out, scene, group)) ||
-            (group > 0 && !std::filesystem::exists(realization_path(out, scene, "rung", group))))
-            return false;
-    return true;
+    return std::filesystem::exists(base_path(out, scene)) &&
+           branch_states_laid_out(out, scene, groups) == groups;
 }
 
 // What the requested figures other than Fig. 11 need (nothing if Fig. 11 is the only one: an
@@ -428,14 +434,11 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
 
 namespace {
 
-// Branch states of the scene's master laid out so far, each with its rung (a killed master
-// resumes after the last).
-int branch_states_laid_out(const std::string& out, const std::string& scene, int groups) {
-    int states = 0;
-    while (states < groups && std::filesystem::exists(state_path(out, scene, states)) &&
-           (states == 0 || std::filesystem::exists(realization_path(out, scene, "rung", states))))
-        ++states;
-    return states;
+// Events per c/g of the scene's column before its master has measured them (the planning
+// guess).
+double guessed_events_per_c_g(const ScaleSizes& sizes, const SceneNeeds& n) {
+    return sizes.particles *
+           guessed_events_per_time_scale(n.restitution, n.gravity, sizes.particles / sizes.width);
 }
 
 // Expected events of what is left of a master trajectory with `states` branch states laid out
@@ -443,8 +446,7 @@ int branch_states_laid_out(const std::string& out, const std::string& scene, int
 double expected_master_events(const ScaleSizes& sizes, const SceneNeeds& n, int states) {
     const double time_scales = (states == 0 ? sizes.equilibration + 2 * sizes.check_window : 0.0) +
                                (sizes.groups - std::max(states, 1)) * sizes.ladder_spacing;
-    return time_scales * sizes.particles *
-           guessed_events_per_time_scale(n.restitution, n.gravity, sizes.particles / sizes.width);
+    return time_scales * guessed_events_per_c_g(sizes, n);
 }
 double expected_master_events(const std::string& out, const ScaleSizes& sizes,
                               const SceneNeeds& n) {
@@ -518,8 +520,7 @@ double events_per_time_scale_of(const std::string& out, const ScaleSizes& sizes,
                                 const SceneNeeds& needs) {
     if (std::filesystem::exists(base_path(out, needs.name)))
         return measured_events_per_time_scale(read_base_state(out, needs.name));
-    return sizes.particles * guessed_events_per_time_scale(needs.restitution, needs.gravity,
-                                                           sizes.particles / sizes.width);
+    return guessed_events_per_c_g(sizes, needs);
 }
 
 // The expected events of what is left of one scene (its master and missing realizations).
