@@ -17,6 +17,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -110,12 +111,13 @@ void write_checkpoint(const std::string& path, const Scene& scene, const Engine&
 // Equilibrate and check stationarity (check.json, state_0), then lay out the branch states
 // rung by rung (rung_j.bin, state_j): each rung restarts from the state file before it, so a
 // killed task resumes at its last whole rung with the same bytes. Writes base.json last.
-double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
-                     const CampaignOptions& options) {
+// `report(events, c_g)` after the check and after each rung: a master runs for tens of minutes
+// at paper scale, and the campaign's rate and ETA should see it advance.
+void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const CampaignOptions& options,
+                   const std::function<void(double events, double c_g)>& report) {
     std::filesystem::create_directories(scene_folder(options.out, needs.name));
     Scene master = campaign_scene(needs, sizes, options.seed);
     master.realization = master_realization;
-    double events = 0.0;
     // Without its first branch state (a folder rebuilt from kept files) the check is run again:
     // it gives the same bytes.
     if (!std::filesystem::exists(check_path(options.out, needs.name)) ||
@@ -142,7 +144,6 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
             first = second;
         }
         write_checkpoint(state_path(options.out, needs.name, 0), master, engine);
-        events += static_cast<double>(engine.counts().events);
         write_json(
             check_path(options.out, needs.name),
             {{"time_scale", time_scale},
@@ -154,6 +155,8 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
              {"stationary", base.stationary},
              {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
                                " c/g agree in K and Z within 3 combined errors of 8 block means"}});
+        report(static_cast<double>(engine.counts().events),
+               sizes.equilibration + 2 * sizes.check_window);
     }
     std::ifstream in(check_path(options.out, needs.name));
     nlohmann::json base = nlohmann::json::parse(in);
@@ -170,10 +173,11 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
         const auto rung = record_rung(engine, sizes.ladder_spacing * time_scale,
                                       time_scale / sizes.samples_per_time_scale,
                                       master.profile_bin_width, master.width);
-        events += static_cast<double>(rung.counts_end.events - rung.counts_start.events);
-        rung_events += static_cast<double>(rung.counts_end.events - rung.counts_start.events);
+        const auto events = static_cast<double>(rung.counts_end.events - rung.counts_start.events);
+        rung_events += events;
         write_realization(realization_path(options.out, needs.name, "rung", group), rung);
         write_checkpoint(state_path(options.out, needs.name, group), master, engine);
+        report(events, sizes.ladder_spacing);
         // A master is one long trajectory (tens of minutes at paper scale): progress per rung.
         if (!options.quiet) {
             const double seconds =
@@ -199,7 +203,6 @@ double run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes,
     base["master_time"] = master_time;
     base["events"] = master_events;
     write_json(base_path(options.out, needs.name), base);
-    return events;
 }
 
 // Branch states of the scene's master laid out so far, each with its rung (a killed master
@@ -254,9 +257,21 @@ class Progress {
         later_work_ = later_work;
         start_ = Clock::now();
     }
+    // A task finished, with the events and expected work it has not reported by `advance`.
     void done(double events, double work) {
         std::lock_guard lock(mutex_);
         ++done_;
+        record(events, work);
+    }
+    // Part of a long task (a master's rung) done.
+    void advance(double events, double work) {
+        std::lock_guard lock(mutex_);
+        record(events, work);
+    }
+    double events() const { return events_; }
+
+  private:
+    void record(double events, double work) {
         events_ += events;
         work_ += work;
         const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
@@ -273,11 +288,8 @@ class Progress {
         std::fprintf(stderr, "[reproduce] %s: %zu / %zu tasks, %.3g events/s, ETA %.0f s\n",
                      stage_.c_str(), done_, total_, (events_ - from.events) / span, eta);
     }
-    double events() const { return events_; }
-
-  private:
     struct Mark {
-        double elapsed, work, events; // at a completion, since the stage began
+        double elapsed, work, events; // at a completion or a reported part, since the stage began
     };
     static constexpr std::size_t recent_tasks = 32;
     bool quiet_;
@@ -289,8 +301,9 @@ class Progress {
     std::mutex mutex_;
 };
 
-// Runs `run(task)` for this rank's share of `tasks` on `threads` OpenMP threads; `work(task)`
-// is its expected cost (for the ETA, with `later_work` of this rank's stages to come).
+// Runs `run(task, progress)` for this rank's share of `tasks` on `threads` OpenMP threads; it
+// returns the events and work it has not reported. `work(task)` is a task's expected cost (for
+// the ETA, with `later_work` of this rank's stages to come).
 template <class T, class Run, class Work>
 void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Progress& progress,
                Run run, Work work, double later_work) {
@@ -307,7 +320,8 @@ void run_share(const std::vector<T>& tasks, const CampaignOptions& options, Prog
 #pragma omp parallel for schedule(dynamic, 1) num_threads(options.threads)
     for (std::size_t k = 0; k < mine.size(); ++k) {
         try {
-            progress.done(run(*mine[k]), work(*mine[k]));
+            const auto [events, work_left] = run(*mine[k], progress);
+            progress.done(events, work_left);
         } catch (...) {
             std::lock_guard lock(failure_mutex);
             if (!failure) failure = std::current_exception();
@@ -670,8 +684,16 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         if (task.kind == "master") return master_left.at(task.needs->name);
         return realization_time_scales(sizes, task.kind) * per_time_scale.at(task.needs->name);
     };
-    auto run = [&](const Task& task) {
-        if (task.kind == "master") return run_base_task(*task.needs, sizes, options);
+    auto run = [&](const Task& task, Progress& progress) -> std::pair<double, double> {
+        if (task.kind == "master") {
+            const double per_c_g = guessed_events_per_c_g(sizes, *task.needs);
+            double reported = 0.0;
+            run_base_task(*task.needs, sizes, options, [&](double events, double c_g) {
+                reported += c_g * per_c_g;
+                progress.advance(events, c_g * per_c_g);
+            });
+            return {0.0, work(task) - reported};
+        }
         const BaseState base = read_base_state(options.out, task.needs->name);
         verify::EnsemblePlan plan;
         plan.scene =
@@ -682,7 +704,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         const verify::Realization r = verify::run_realization(plan, state, task.index);
         write_realization(realization_path(options.out, task.needs->name, task.kind, task.index),
                           r);
-        return static_cast<double>(r.counts_end.events);
+        return {static_cast<double>(r.counts_end.events), work(task)};
     };
     options.barrier();
     for (std::size_t k = 0; k < stages.size(); ++k) {
