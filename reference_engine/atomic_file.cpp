@@ -2,16 +2,23 @@
 
 #include "errors.hpp"
 
+#include <unistd.h>
+
+#include <array>
 #include <fstream>
 #include <system_error>
 
 namespace gfdr {
 
-namespace {
-
 std::filesystem::path temporary_for(const std::filesystem::path& path) {
-    return path.string() + ".partial";
+    // Host and process in the name: jobs on a cluster that write the same file of a shared
+    // folder (the same bytes, whoever writes them) must not truncate each other's temporary.
+    std::array<char, 256> host{};
+    if (::gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
+    return path.string() + "." + host.data() + "-" + std::to_string(::getpid()) + ".partial";
 }
+
+namespace {
 
 void remove_temporaries(const std::filesystem::path& directory, std::span<const OutputFile> files) {
     std::error_code ignored;

@@ -1,7 +1,7 @@
 // Output files appear whole or not at all: each is written under a temporary name next to its
-// destination (`<name>.partial`) and renamed into place (rename is atomic within a file system),
-// so a kill, a full disk or a folder that is not writable never leaves half a file where a
-// reader looks.
+// destination (`<name>.<host>-<pid>.partial`) and renamed into place (rename is atomic within a
+// file system), so a kill, a full disk or a folder that is not writable never leaves half a file
+// where a reader looks.
 #pragma once
 
 #include <filesystem>
@@ -10,6 +10,9 @@
 #include <string_view>
 
 namespace gfdr {
+
+// The temporary this process writes `path` under before renaming it into place.
+std::filesystem::path temporary_for(const std::filesystem::path& path);
 
 // Throws ConfigError naming `path` if it cannot be written; no temporary stays behind.
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);

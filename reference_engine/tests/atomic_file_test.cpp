@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -76,13 +77,13 @@ TEST_F(AtomicFile, WritesTheExactBytesAndLeavesNoTemporary) {
 TEST_F(AtomicFile, AFailedWriteLeavesThePreviousFilesAsTheyWere) {
     write(dir_ / "a.txt", "old");
     // b's temporary cannot be opened: its name is taken by a folder that is not empty.
-    fs::create_directories(dir_ / "b.txt.partial" / "inside");
+    fs::create_directories(temporary_for(dir_ / "b.txt") / "inside");
     const std::string a = "new a", b = "new b";
     const OutputFile files[] = {{"a.txt", a}, {"b.txt", b}};
     const std::string message = error_of([&] { write_files_atomically(dir_, files); });
     EXPECT_NE(message.find("b.txt: cannot write"), std::string::npos) << message;
     EXPECT_EQ(read(dir_ / "a.txt"), "old");
-    EXPECT_FALSE(fs::exists(dir_ / "a.txt.partial"));
+    EXPECT_FALSE(fs::exists(temporary_for(dir_ / "a.txt")));
     EXPECT_FALSE(fs::exists(dir_ / "b.txt"));
 }
 
@@ -95,6 +96,18 @@ TEST_F(AtomicFile, AFailedRenameLeavesNoTemporary) {
     EXPECT_NE(message.find("b.txt: cannot rename into place"), std::string::npos) << message;
     EXPECT_TRUE(temporaries().empty());
     EXPECT_FALSE(fs::exists(dir_ / "c.txt"));
+}
+
+TEST_F(AtomicFile, TheTemporaryNamesTheHostAndProcess) {
+    // Two processes writing one file of a shared folder never share a temporary.
+    const std::string name = temporary_for(dir_ / "a.txt").filename().string();
+    // (appended, not "-" + to_string: GCC 12 at -O3 warns falsely on that, -Wrestrict)
+    const std::string pid = std::string("-").append(std::to_string(::getpid())).append(".partial");
+    EXPECT_TRUE(name.starts_with("a.txt.")) << name;
+    EXPECT_TRUE(name.ends_with(pid)) << name;
+    std::array<char, 256> host{};
+    ASSERT_EQ(::gethostname(host.data(), host.size() - 1), 0);
+    EXPECT_NE(name.find(host.data()), std::string::npos) << name;
 }
 
 TEST_F(AtomicFile, AFolderThatIsAFileIsNamedAndNothingIsWritten) {

@@ -209,8 +209,10 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
 // resumes after the last).
 int branch_states_laid_out(const std::string& out, const std::string& scene, int groups) {
     int states = 0;
+    // State 0 counts with its check (run_base_task runs the check again without check.json).
     while (states < groups && std::filesystem::exists(state_path(out, scene, states)) &&
-           (states == 0 || std::filesystem::exists(realization_path(out, scene, "rung", states))))
+           std::filesystem::exists(states == 0 ? check_path(out, scene)
+                                               : realization_path(out, scene, "rung", states)))
         ++states;
     return states;
 }
@@ -729,6 +731,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         totals.tasks_run += static_cast<int>(stages[k].size());
         totals.events += progress.events();
     }
+    totals.events = options.sum_over_ranks(totals.events); // tasks_run counts every rank's
     totals.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return totals;
 }

@@ -1,10 +1,11 @@
 // Running a campaign: per scene one task reaches the stationary state (checked: no drift of
 // K and Z between two windows beyond their block errors) and lays out the branch states along
 // one master trajectory, `ladder_spacing` c/g apart; then every realization is one task that
-// branches from branch state (index % groups). Masters still to run go first, the longest
-// first, beside the realizations of scenes whose master was done when the run began (a resumed
-// campaign's threads work on those while the masters run; the realizations of the new masters
-// follow once all of them are done). Each task writes one file, atomically, whose
+// branches from branch state (index % groups). The campaign runs in stages, the scene with the
+// fewest expected events left first: a stage runs one scene's realizations beside the next
+// scene's master (or, when that master is not done, the next masters, one per thread), so that
+// a campaign spread over sittings completes whole scenes early. Each task writes one file,
+// atomically, whose
 // contents depend only on (scene, seed, index): tasks are spread over MPI ranks (index % ranks)
 // and OpenMP threads in any order, files already present are skipped, so a killed campaign
 // resumes without losing or repeating a realization and gives the same bytes at any thread or
@@ -37,6 +38,7 @@ struct CampaignOptions {
     bool report_only = false;
     int rank = 0, ranks = 1;
     std::function<void()> barrier = [] {}; // waits for every rank
+    std::function<double(double)> sum_over_ranks = [](double x) { return x; };
 };
 
 // What the stationarity task found, read back by the realizations and the reductions.

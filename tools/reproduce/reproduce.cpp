@@ -327,7 +327,8 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     return 0;
 }
 
-int run(int argc, char** argv, int rank, int ranks, const std::function<void()>& barrier) {
+int run(int argc, char** argv, int rank, int ranks, const std::function<void()>& barrier,
+        const std::function<double(double)>& sum_over_ranks) {
     CLI::App app{"Reproduce the figures and claims of Wakou & Isobe"};
     std::string scale = "preview", out = "reproduce_out";
     std::vector<int> figures;
@@ -370,6 +371,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     options.rank = rank;
     options.ranks = ranks;
     options.barrier = barrier;
+    options.sum_over_ranks = sum_over_ranks;
     // A campaign folder belongs to one scale and seed: mixing would silently combine ensembles.
     const std::string stamp_path = out + "/campaign.json";
     const nlohmann::json stamp{{"scale", scale}, {"seed", options.seed}};
@@ -463,12 +465,18 @@ int main(int argc, char** argv) {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
     const auto barrier = [] { MPI_Barrier(MPI_COMM_WORLD); };
+    const auto sum_over_ranks = [](double x) {
+        double sum = 0.0;
+        MPI_Allreduce(&x, &sum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+        return sum;
+    };
 #else
     const auto barrier = [] {};
+    const auto sum_over_ranks = [](double x) { return x; };
 #endif
     int status = 3;
     try {
-        status = gfdr::reproduce::run(argc, argv, rank, ranks, barrier);
+        status = gfdr::reproduce::run(argc, argv, rank, ranks, barrier, sum_over_ranks);
     } catch (const gfdr::ConfigError& error) {
         std::cerr << "reproduce: " << error.what() << "\n";
         status = 2;
