@@ -6,6 +6,7 @@
 #include "fdr_measurement.hpp"
 #include "observers.hpp"
 #include "realization_file.hpp"
+#include "run_ledger.hpp"
 #include "simulation.hpp"
 
 #include <nlohmann/json.hpp>
@@ -251,7 +252,10 @@ struct Task {
 // expected work, not their number.
 class Progress {
   public:
-    Progress(bool quiet, std::string stage) : quiet_(quiet), stage_(std::move(stage)) {}
+    // `on_record(events, tasks)`: this stage's totals so far, after each completion or part.
+    Progress(bool quiet, std::string stage,
+             std::function<void(double events, std::size_t tasks)> on_record)
+        : quiet_(quiet), stage_(std::move(stage)), on_record_(std::move(on_record)) {}
     // `later_work`: what follows this stage (joins the ETA).
     void start(std::size_t tasks, double work, double later_work) {
         total_ = tasks;
@@ -271,11 +275,13 @@ class Progress {
         record(events, work);
     }
     double events() const { return events_; }
+    std::size_t tasks_done() const { return done_; }
 
   private:
     void record(double events, double work) {
         events_ += events;
         work_ += work;
+        on_record_(events_, done_);
         const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
         // The rate over the last completions, not since the stage began: a campaign paused
         // (kill -STOP) shows the right rate again a few tasks after it resumes.
@@ -296,6 +302,7 @@ class Progress {
     static constexpr std::size_t recent_tasks = 32;
     bool quiet_;
     std::string stage_;
+    std::function<void(double, std::size_t)> on_record_;
     std::size_t total_ = 0, done_ = 0;
     double total_work_ = 0, later_work_ = 0, work_ = 0, events_ = 0, last_ = -1e9;
     std::deque<Mark> recent_;
@@ -593,6 +600,13 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
                   tasks_left, events_left, events_left / events_per_second / 3600,
                   events_per_second);
     text << line << rate_source << ")\n";
+    if (const LedgerTotals spent = read_ledger(options.out); spent.runs > 0) {
+        std::snprintf(line, sizeof line,
+                      "spent: %d runs (%d killed or still running), %.2f h of wall time, %.3g "
+                      "events (runs/)\n",
+                      spent.runs, spent.unfinished, spent.wall_seconds / 3600, spent.events);
+        text << line;
+    }
     return text.str();
 }
 
@@ -709,6 +723,9 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         return {static_cast<double>(r.counts_end.events), work(task)};
     };
     options.barrier();
+    RunLedger ledger(options);
+    double events_before = 0.0; // this rank's, in the stages before this one
+    int tasks_before = 0;
     for (std::size_t k = 0; k < stages.size(); ++k) {
         measure();
         // This rank's work in the stages after this one, for the ETA of the whole campaign.
@@ -725,13 +742,17 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         if (masters > 1) label += ", " + std::to_string(masters) + " masters";
         if (stages[k].back().kind != "master")
             label += ", realizations of " + stages[k].back().needs->name;
-        Progress progress(options.quiet, label);
+        Progress progress(options.quiet, label, [&](double events, std::size_t tasks) {
+            ledger.update(events_before + events, tasks_before + static_cast<int>(tasks));
+        });
         run_share(stages[k], options, progress, run, work, later_work);
         options.barrier();
         totals.tasks_run += static_cast<int>(stages[k].size());
-        totals.events += progress.events();
+        events_before += progress.events();
+        tasks_before += static_cast<int>(progress.tasks_done());
     }
-    totals.events = options.sum_over_ranks(totals.events); // tasks_run counts every rank's
+    ledger.update(events_before, tasks_before, true);
+    totals.events = options.sum_over_ranks(events_before); // tasks_run counts every rank's
     totals.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return totals;
 }

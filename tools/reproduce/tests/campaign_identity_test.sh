@@ -103,3 +103,9 @@ kill_when 'stationary_*.bin' $((3 + RANDOM % 6))
 "$reproduce" "${args[@]}" --threads 2 --out "$work/killed"
 same "$work/one" "$work/killed"
 echo "killed twice and resumed = uninterrupted"
+# Each process left its entry in runs/: the two killed ones unfinished, the last one finished.
+status_text=$("$reproduce" --scale tiny --figure 10 --status --out "$work/killed")
+case "$status_text" in
+  *"spent: 3 runs (2 killed or still running)"*) echo "runs/: two killed runs and one finished" ;;
+  *) echo "--status does not count two killed runs of three: $status_text" >&2; exit 1 ;;
+esac

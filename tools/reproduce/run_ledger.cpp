@@ -1,0 +1,77 @@
+#include "run_ledger.hpp"
+
+#include "atomic_file.hpp"
+#include "run_info.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+namespace gfdr::reproduce {
+
+namespace {
+
+std::string utc_now() {
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    std::array<char, 32> text{};
+    std::strftime(text.data(), text.size(), "%Y-%m-%dT%H:%M:%SZ", &utc);
+    return text.data();
+}
+
+} // namespace
+
+RunLedger::RunLedger(const CampaignOptions& options)
+    : start_(std::chrono::steady_clock::now()), last_write_(start_) {
+    std::array<char, 256> host{};
+    if (::gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
+    const std::string name = std::string(host.data()) + "-" + std::to_string(::getpid());
+    std::filesystem::create_directories(options.out + "/runs");
+    path_ = options.out + "/runs/" + name + ".json";
+    entry_ = {{"version", version_string()},
+              {"started", utc_now()},
+              {"figures", options.figures},
+              {"threads", options.threads},
+              {"ranks", options.ranks},
+              {"rank", options.rank}};
+    write(start_, 0.0, 0, false);
+}
+
+void RunLedger::update(double events, int tasks, bool finished) {
+    const auto now = std::chrono::steady_clock::now();
+    if (finished || now - last_write_ >= std::chrono::minutes(1)) write(now, events, tasks, finished);
+}
+
+void RunLedger::write(std::chrono::steady_clock::time_point now, double events, int tasks,
+                      bool finished) {
+    last_write_ = now;
+    entry_["wall_seconds"] = std::chrono::duration<double>(now - start_).count();
+    entry_["events"] = events;
+    entry_["tasks"] = tasks;
+    entry_["finished"] = finished;
+    entry_["updated"] = utc_now();
+    write_file_atomically(path_, entry_.dump(1) + "\n");
+}
+
+LedgerTotals read_ledger(const std::string& out) {
+    LedgerTotals totals;
+    std::error_code missing;
+    for (const auto& file : std::filesystem::directory_iterator(out + "/runs", missing)) {
+        if (file.path().extension() != ".json") continue;
+        std::ifstream in(file.path());
+        const auto entry = nlohmann::json::parse(in, nullptr, false);
+        if (!entry.is_object()) continue;
+        totals.events += entry.value("events", 0.0);
+        if (entry.value("rank", 0) != 0) continue;
+        totals.wall_seconds += entry.value("wall_seconds", 0.0);
+        ++totals.runs;
+        if (!entry.value("finished", false)) ++totals.unfinished;
+    }
+    return totals;
+}
+
+} // namespace gfdr::reproduce

@@ -1,0 +1,39 @@
+// The cost of a campaign spread over sittings. Most sittings end with the campaign killed, and
+// timings.json records completed runs only, so every process also keeps its own entry,
+// DIR/runs/HOST-PID.json (version, start, threads, ranks, its rank's wall seconds, events and
+// tasks so far, finished or not), rewritten at most once a minute and at the end: a killed run
+// leaves its cost up to its last minute.
+#pragma once
+
+#include "campaign.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <string>
+
+namespace gfdr::reproduce {
+
+class RunLedger {
+  public:
+    explicit RunLedger(const CampaignOptions& options);
+    // `events` and `tasks` of this rank since the run began; not thread-safe (callers hold
+    // the progress lock or run between stages).
+    void update(double events, int tasks, bool finished = false);
+
+  private:
+    void write(std::chrono::steady_clock::time_point now, double events, int tasks, bool finished);
+    std::string path_;
+    nlohmann::json entry_;
+    std::chrono::steady_clock::time_point start_, last_write_;
+};
+
+// The runs/ entries of a campaign folder, summed: wall seconds (rank 0's), events (all ranks'),
+// runs (rank 0's) and how many of those did not finish.
+struct LedgerTotals {
+    double wall_seconds = 0.0, events = 0.0;
+    int runs = 0, unfinished = 0;
+};
+LedgerTotals read_ledger(const std::string& out);
+
+} // namespace gfdr::reproduce
