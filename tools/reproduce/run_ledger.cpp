@@ -32,18 +32,15 @@ RunLedger::RunLedger(const CampaignOptions& options)
     const std::string name = std::string(host.data()) + "-" + std::to_string(::getpid());
     std::filesystem::create_directories(options.out + "/runs");
     path_ = options.out + "/runs/" + name + ".json";
-    entry_ = {{"version", version_string()},
-              {"started", utc_now()},
-              {"figures", options.figures},
-              {"threads", options.threads},
-              {"ranks", options.ranks},
-              {"rank", options.rank}};
+    entry_ = {{"version", version_string()}, {"started", utc_now()},   {"figures", options.figures},
+              {"threads", options.threads},  {"ranks", options.ranks}, {"rank", options.rank}};
     write(start_, 0.0, 0, false);
 }
 
 void RunLedger::update(double events, int tasks, bool finished) {
     const auto now = std::chrono::steady_clock::now();
-    if (finished || now - last_write_ >= std::chrono::minutes(1)) write(now, events, tasks, finished);
+    if (finished || now - last_write_ >= std::chrono::minutes(1))
+        write(now, events, tasks, finished);
 }
 
 void RunLedger::write(std::chrono::steady_clock::time_point now, double events, int tasks,
