@@ -10,12 +10,16 @@
 
 namespace gfdr {
 
+std::string host_and_process() {
+    std::array<char, 256> host{};
+    if (::gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
+    return std::string(host.data()).append("-").append(std::to_string(::getpid()));
+}
+
 std::filesystem::path temporary_for(const std::filesystem::path& path) {
     // Host and process in the name: jobs on a cluster that write the same file of a shared
     // folder (the same bytes, whoever writes them) must not truncate each other's temporary.
-    std::array<char, 256> host{};
-    if (::gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
-    return path.string() + "." + host.data() + "-" + std::to_string(::getpid()) + ".partial";
+    return path.string() + "." + host_and_process() + ".partial";
 }
 
 namespace {

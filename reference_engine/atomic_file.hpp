@@ -11,6 +11,9 @@
 
 namespace gfdr {
 
+// "<host>-<pid>": names this process among the jobs that share a folder.
+std::string host_and_process();
+
 // The temporary this process writes `path` under before renaming it into place.
 std::filesystem::path temporary_for(const std::filesystem::path& path);
 

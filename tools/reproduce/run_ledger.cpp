@@ -3,8 +3,6 @@
 #include "atomic_file.hpp"
 #include "run_info.hpp"
 
-#include <unistd.h>
-
 #include <array>
 #include <ctime>
 #include <filesystem>
@@ -27,11 +25,8 @@ std::string utc_now() {
 
 RunLedger::RunLedger(const CampaignOptions& options)
     : start_(std::chrono::steady_clock::now()), last_write_(start_) {
-    std::array<char, 256> host{};
-    if (::gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
-    const std::string name = std::string(host.data()) + "-" + std::to_string(::getpid());
     std::filesystem::create_directories(options.out + "/runs");
-    path_ = options.out + "/runs/" + name + ".json";
+    path_ = options.out + "/runs/" + host_and_process() + ".json";
     entry_ = {{"version", version_string()}, {"started", utc_now()},   {"figures", options.figures},
               {"threads", options.threads},  {"ranks", options.ranks}, {"rank", options.rank}};
     write(start_, 0.0, 0, false);
