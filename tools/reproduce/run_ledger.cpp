@@ -12,12 +12,12 @@ namespace gfdr::reproduce {
 
 namespace {
 
-std::string utc_now() {
+std::string utc_now(const char* format = "%Y-%m-%dT%H:%M:%SZ") {
     const std::time_t now = std::time(nullptr);
     std::tm utc{};
     gmtime_r(&now, &utc);
     std::array<char, 32> text{};
-    std::strftime(text.data(), text.size(), "%Y-%m-%dT%H:%M:%SZ", &utc);
+    std::strftime(text.data(), text.size(), format, &utc);
     return text.data();
 }
 
@@ -26,7 +26,9 @@ std::string utc_now() {
 RunLedger::RunLedger(const CampaignOptions& options)
     : start_(std::chrono::steady_clock::now()), last_write_(start_) {
     std::filesystem::create_directories(options.out + "/runs");
-    path_ = options.out + "/runs/" + host_and_process() + ".json";
+    // The start in the name too: a folder carried to another machine (from golden_data) may
+    // meet the same host name and process id again.
+    path_ = options.out + "/runs/" + host_and_process() + "-" + utc_now("%Y%m%dT%H%M%SZ") + ".json";
     entry_ = {{"version", version_string()}, {"started", utc_now()},   {"figures", options.figures},
               {"threads", options.threads},  {"ranks", options.ranks}, {"rank", options.rank}};
     write(start_, 0.0, 0, false);

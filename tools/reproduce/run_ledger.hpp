@@ -1,6 +1,6 @@
 // The cost of a campaign spread over sittings. Most sittings end with the campaign killed, and
 // timings.json records completed runs only, so every process also keeps its own entry,
-// DIR/runs/HOST-PID.json (version, start, threads, ranks, its rank's wall seconds, events and
+// DIR/runs/HOST-PID-START.json (version, start, threads, ranks, its rank's wall seconds, events and
 // tasks so far, finished or not), rewritten at most once a minute and at the end: a killed run
 // leaves its cost up to its last minute.
 #pragma once
