@@ -37,4 +37,10 @@ struct FigureOutput {
 // Figures 1..11 (empty: all) from the campaign in options.out.
 std::vector<FigureOutput> reduce_figures(const CampaignOptions& options);
 
+// --keep-earlier for Fig. 11: the restitutions `reduced` leaves pending (their realizations
+// incomplete, no result kept in their scene folders) that an earlier reduction of the folder
+// (`earlier`, its figures/fig11.json) holds are taken from it, each with its panel, claims and
+// T_eff / T point, and listed with the build that reduced them in data "from_earlier_reduction".
+void carry_earlier_fig11(FigureOutput& reduced, const FigureOutput& earlier);
+
 } // namespace gfdr::reproduce

@@ -137,17 +137,23 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
            << provenance.value("version", std::string("?"))
            << "; --keep-earlier: its realizations are not in the folder now).\n\n";
     }
-    for (const FigureOutput& f : figures)
-        if (f.data.contains("from_kept_results")) {
-            md << "Figure " << f.figure
-               << ": from the results kept in their scene folders "
-                  "(scenes/*/fig11.json; their realization files are not in this folder or are "
-                  "incomplete):";
-            for (const auto& kept : f.data["from_kept_results"])
-                md << " r = " << kept.at("restitution").get<double>() << " (reduced by "
-                   << kept.at("version").get<std::string>() << ")";
-            md << ".\n\n";
-        }
+    // The restitutions a figure took from elsewhere than its realizations, with their builds.
+    auto taken = [&](const std::string& key, const std::string& from) {
+        for (const FigureOutput& f : figures)
+            if (f.data.contains(key)) {
+                md << "Figure " << f.figure << ": " << from << ":";
+                for (const auto& entry : f.data[key])
+                    md << " r = " << entry.at("restitution").get<double>() << " (reduced by "
+                       << entry.at("version").get<std::string>() << ")";
+                md << ".\n\n";
+            }
+    };
+    taken("from_kept_results", "from the results kept in their scene folders (scenes/*/fig11.json; "
+                               "their realization files are not in this folder or are incomplete)");
+    taken("from_earlier_reduction",
+          "kept from an earlier reduction of this folder (its figures/fig11.json; --keep-earlier: "
+          "their realizations are incomplete in the folder now and no result of them is kept in "
+          "their scene folders)");
     if (options.report_only) {
         // An interim report: say what it leaves out.
         std::string missing;
@@ -227,34 +233,39 @@ void write_timings(const CampaignOptions& options, const CampaignTotals& totals,
     write_file_atomically(out + "/timings.json", timings.dump(1) + "\n");
 }
 
+// The folder's figures/figN.json from an earlier reduction, as written then, with its claims
+// (figN.json holds them since 2026-12-17; for older files they come from the earlier
+// claims.json); nullopt if there is none.
+std::optional<FigureOutput> earlier_figure(const CampaignOptions& options, int figure) {
+    const std::string folder = options.out + "/figures/";
+    const std::string path = folder + "fig" + std::to_string(figure) + ".json";
+    std::ifstream in(path);
+    if (!in) return std::nullopt;
+    FigureOutput f;
+    f.figure = figure;
+    try {
+        f.data = nlohmann::json::parse(in);
+        nlohmann::json claims = nlohmann::json::array();
+        if (!f.data.contains("claims"))
+            if (std::ifstream list(folder + "claims.json"); list)
+                claims = nlohmann::json::parse(list);
+        for (const auto& c : f.data.contains("claims") ? f.data.at("claims") : claims)
+            if (c.at("figure") == figure) f.claims.push_back(claim_from_json(c));
+    } catch (const nlohmann::json::exception& e) {
+        throw ConfigError(path + " (or claims.json): not as reproduce wrote it (" +
+                          std::string(e.what()) + ")");
+    }
+    return f;
+}
+
 // The requested figures that `reduced` lacks but the folder's figures/ holds from an earlier
-// reduction: their figN.json as written then, with its claims (figN.json holds them since
-// 2026-12-17; for older files they come from the earlier claims.json).
+// reduction.
 std::vector<FigureOutput> earlier_figures(const CampaignOptions& options,
                                           const std::vector<FigureOutput>& reduced) {
     std::vector<FigureOutput> earlier;
-    const std::string folder = options.out + "/figures/";
-    nlohmann::json claims = nlohmann::json::array();
-    if (std::ifstream in(folder + "claims.json"); in)
-        claims = nlohmann::json::parse(in, nullptr, false);
-    for (int figure = 1; figure <= 11; ++figure) {
-        if (!wants_figure(options.figures, figure) || holds_figure(reduced, figure)) continue;
-        const std::string path = folder + "fig" + std::to_string(figure) + ".json";
-        std::ifstream in(path);
-        if (!in) continue;
-        FigureOutput f;
-        f.figure = figure;
-        try {
-            f.data = nlohmann::json::parse(in);
-            const auto& own = f.data.contains("claims") ? f.data.at("claims") : claims;
-            for (const auto& c : own)
-                if (c.at("figure") == figure) f.claims.push_back(claim_from_json(c));
-        } catch (const nlohmann::json::exception& e) {
-            throw ConfigError(path + " (or claims.json): not as reproduce wrote it (" +
-                              std::string(e.what()) + ")");
-        }
-        earlier.push_back(std::move(f));
-    }
+    for (int figure = 1; figure <= 11; ++figure)
+        if (wants_figure(options.figures, figure) && !holds_figure(reduced, figure))
+            if (auto f = earlier_figure(options, figure)) earlier.push_back(std::move(*f));
     return earlier;
 }
 
@@ -270,7 +281,11 @@ nlohmann::json claims_json(const std::vector<Claim>& claims) {
 int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
                   const std::vector<int>& figures, bool no_plots, bool keep_earlier = false) {
     const std::string& out = options.out;
-    const auto outputs = reduce_figures(options);
+    auto outputs = reduce_figures(options);
+    if (keep_earlier)
+        for (FigureOutput& f : outputs)
+            if (f.figure == 11 && f.data.contains("pending"))
+                if (const auto e = earlier_figure(options, 11)) carry_earlier_fig11(f, *e);
     const auto earlier =
         keep_earlier ? earlier_figures(options, outputs) : std::vector<FigureOutput>{};
     if (outputs.empty() && earlier.empty())

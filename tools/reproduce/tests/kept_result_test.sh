@@ -183,3 +183,42 @@ cmp "$work/full/figures/claims.json" "$work/earlier/figures/claims.json"
 cmp "$work/full/figures/claims.json" "$work/earlier/figures/claims.json"
 grep -q '"claims"' "$work/earlier/figures/fig11.json" || { echo "an old figure file did not get its claims" >&2; exit 1; }
 echo "--keep-earlier: an unreducible figure keeps its earlier data and claims (from its own file)"
+
+# --keep-earlier within Fig. 11: a restitution the new reduction leaves pending (no realizations,
+# no kept result) is taken from the folder's earlier fig11.json, with its panel, claims and
+# T_eff / T point, in its place among the others: with every restitution there, the figure and
+# claims are those reduced from the realizations.
+without_keys() { # the figure without the lists of where its restitutions came from
+  /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d.pop(k,None) for k in ("from_kept_results","from_earlier_reduction")]; print(json.dumps(d,sort_keys=True))' "$1"
+}
+rebuild "$work/carried"
+rm "$work/carried/scenes/$kept/fig11.json" # pending now: r = 0.992 and r = 0.99
+cp -r "$work/full/figures" "$work/carried/"
+"$reproduce" "${args[@]}" --report-only --out "$work/carried"
+pending_is "$work/carried" '[0.992, 0.99]' || { echo "without --keep-earlier: pending is not [0.992, 0.99]" >&2; exit 1; }
+cp "$work/full/figures/"* "$work/carried/figures/"
+"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
+[ "$(without_keys "$work/full/figures/fig11.json")" = "$(without_keys "$work/carried/figures/fig11.json")" ] ||
+  { echo "--keep-earlier: the figure with two restitutions carried differs from the full one" >&2; exit 1; }
+cmp "$work/full/figures/claims.json" "$work/carried/figures/claims.json"
+grep -q "Figure 11: kept from an earlier reduction.*: r = 0.992 (reduced by [^)]*) r = 0.99 (reduced by" "$work/carried/figures/REPORT.md" ||
+  { echo "REPORT.md does not name the restitutions carried from the earlier reduction" >&2; exit 1; }
+# Carrying again from what it wrote changes nothing; an earlier figure that lacks a restitution
+# leaves it pending and names the build of a restitution it took from a kept result.
+cp "$work/carried/figures/fig11.json" "$work/carried_once.json"
+"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
+cmp "$work/carried_once.json" "$work/carried/figures/fig11.json"
+rm -r "$work/carried/figures" && cp -r "$work/interim/figures" "$work/carried/" # r = 0.99 pending
+"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
+pending_is "$work/carried" '[0.99]' || { echo "--keep-earlier: an earlier pending restitution is not pending" >&2; exit 1; }
+version=$(/usr/bin/python3 -c 'import json,sys; print([k["version"] for k in json.load(open(sys.argv[1]))["from_kept_results"] if k["restitution"]==0.992][0])' "$work/interim/figures/fig11.json")
+grep -q "Figure 11: kept from an earlier reduction.*: r = 0.992 (reduced by $version)\.$" "$work/carried/figures/REPORT.md" ||
+  { echo "REPORT.md: r = 0.992 not named with the build of its kept result ($version)" >&2; exit 1; }
+# Power: a claim of the earlier figure that names none of its restitutions is refused.
+cp "$work/full/figures/fig11.json" "$work/carried/figures/"
+/usr/bin/python3 -c 'import json,sys; p=sys.argv[1]; d=json.load(open(p)); d["claims"][0]["claim"]="no restitution"; open(p,"w").write(json.dumps(d,indent=1)+"\n")' "$work/carried/figures/fig11.json"
+status=0
+"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried" 2>"$work/carried.err" || status=$?
+[ "$status" = 2 ] && grep -q "names 0 of its restitutions" "$work/carried.err" ||
+  { echo "a claim without its restitution: exit $status" >&2; cat "$work/carried.err" >&2; exit 1; }
+echo "--keep-earlier: Fig. 11's pending restitutions carried from the earlier figure, as reduced"
