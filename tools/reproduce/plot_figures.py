@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 
 def draw_series(ax, s):
@@ -41,6 +42,9 @@ def draw(path):
         for s in p["series"]:
             draw_series(ax, s)
         ax.set_xscale(p["xscale"])
+        if p["xscale"] == "linear":
+            # Restitutions 0.99 ... 0.999 need five digits a tick: fewer ticks keep them apart.
+            ax.xaxis.set_major_locator(MaxNLocator(nbins=5))
         ax.set_yscale(p["yscale"])
         ax.set_xlabel(p["xlabel"])
         ax.set_ylabel(p["ylabel"])
