@@ -606,6 +606,15 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
                       "events (runs/)\n",
                       spent.runs, spent.unfinished, spent.wall_seconds / 3600, spent.events);
         text << line;
+        // The planning rate is a guess made before any run; the ledger measured this machine.
+        if (spent.events > 0.0 && spent.wall_seconds > 0.0) {
+            const double measured = spent.events / spent.wall_seconds;
+            std::snprintf(line, sizeof line,
+                          "left at the rate measured so far: ~%.1f h at %.3g events/s (runs/: "
+                          "events / wall time)\n",
+                          events_left / measured / 3600, measured);
+            text << line;
+        }
     }
     return text.str();
 }

@@ -69,7 +69,8 @@ grep -q "^$kept: Fig. 11 result kept; nothing to run$" "$work/status.txt" &&
 cp -r "$work/full" "$work/one_less"
 rm "$work"/one_less/scenes/*/fig11.json
 status "$work/one_less" > "$work/status.txt"
-grep -q "^left: 0 tasks" "$work/status.txt" ||
+grep -q "^left: 0 tasks" "$work/status.txt" &&
+  grep -q "^left at the rate measured so far: ~0.0 h at [0-9.e+]* events/s" "$work/status.txt" ||
   { echo "--status: the full folder has work left" >&2; cat "$work/status.txt" >&2; exit 1; }
 rm "$work/one_less/scenes/$rerun/plus_3.bin"
 files() { (cd "$1" && find . -type f -exec md5sum {} + | sort); }
