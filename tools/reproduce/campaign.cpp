@@ -607,12 +607,15 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
                       spent.runs, spent.unfinished, spent.wall_seconds / 3600, spent.events);
         text << line;
         // The planning rate is a guess made before any run; the ledger measured this machine.
-        if (spent.events > 0.0 && spent.wall_seconds > 0.0) {
-            const double measured = spent.events / spent.wall_seconds;
+        // Per thread (runs of other thread or rank counts, or overlapping ones, count by the
+        // threads they used), then on this invocation's threads and ranks.
+        if (spent.events > 0.0 && spent.thread_seconds > 0.0) {
+            const double measured =
+                spent.events / spent.thread_seconds * options.threads * options.ranks;
             std::snprintf(line, sizeof line,
-                          "left at the rate measured so far: ~%.1f h at %.3g events/s (runs/: "
-                          "events / wall time)\n",
-                          events_left / measured / 3600, measured);
+                          "left at the rate measured so far: ~%.3g h at %.3g events/s (runs/: "
+                          "events per thread second x %d threads x %d ranks)\n",
+                          events_left / measured / 3600, measured, options.threads, options.ranks);
             text << line;
         }
     }

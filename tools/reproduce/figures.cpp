@@ -1088,10 +1088,12 @@ FigureOutput figure11(Campaign& campaign) {
         }
         if (from_file)
             from_kept.push_back({{"restitution", r}, {"version", result->at("version")}});
-        if (result)
-            results.push_back(std::move(*result));
-        else
+        if (!result) {
             pending.push_back(r);
+            continue;
+        }
+        (*result)["restitution"] = r; // a kept result's is not checked by read_fig11_result
+        results.push_back(std::move(*result));
     }
     FigureOutput f = fig11_from_results(results, pending);
     f.kept_files = std::move(kept_files);
@@ -1115,6 +1117,7 @@ bool claim_names(const std::string& claim, const std::string& label) {
 // claim names its restitution.
 std::vector<json> fig11_results(const FigureOutput& f) {
     const json& panels = f.data.at("panels");
+    if (!panels.is_array() || panels.empty()) throw ConfigError("fig11.json: no panels");
     const json& points = panels.back().at("series").at(0);
     if (panels.size() != points.at("x").size() + 1)
         throw ConfigError("fig11.json: " + std::to_string(panels.size()) + " panels for " +
@@ -1129,6 +1132,8 @@ std::vector<json> fig11_results(const FigureOutput& f) {
                 claims.push_back(to_json(f.claims[c]));
                 ++owners[c];
             }
+        // fig11_result always writes the "as plotted" claim: none means they were lost.
+        if (claims.empty()) throw ConfigError("fig11.json: no claim names " + label_r(r));
         results.push_back(
             {{"restitution", r},
              {"panel", panels.at(i)},
@@ -1164,33 +1169,20 @@ Claim claim_from_json(const nlohmann::json& j) {
             j.at("criterion")};
 }
 
-void carry_earlier_fig11(FigureOutput& reduced, const FigureOutput& earlier) {
-    if (reduced.figure != 11 || earlier.figure != 11 || !reduced.data.contains("pending")) return;
-    std::vector<json> results = fig11_results(reduced);
-    const std::vector<json> earlier_results = fig11_results(earlier);
-    // The build that reduced an earlier restitution: the one named for it there, if it was
-    // itself kept or carried, else the earlier reduction's.
-    auto version_of = [&](double r) {
-        for (const char* key : {"from_kept_results", "from_earlier_reduction"})
-            for (const json& entry : earlier.data.value(key, json::array()))
-                if (entry.at("restitution").get<double>() == r) return entry.at("version");
-        return earlier.data.value("provenance", json::object()).value("version", json("?"));
-    };
-    json carried = reduced.data.value("from_earlier_reduction", json::array());
-    std::vector<double> pending;
-    for (const json& r : reduced.data.at("pending")) {
-        const auto found =
-            std::find_if(earlier_results.begin(), earlier_results.end(), [&](const json& e) {
-                return e.at("restitution").get<double>() == r.get<double>();
-            });
-        if (found == earlier_results.end()) {
-            pending.push_back(r.get<double>());
-            continue;
-        }
-        results.push_back(*found);
-        carried.push_back({{"restitution", r}, {"version", version_of(r.get<double>())}});
-    }
-    if (carried.empty()) return;
+namespace {
+
+// The build that reduced restitution `r` of an earlier Fig. 11: the one named for it there if it
+// was itself taken from a kept result or an earlier reduction, else the earlier reduction's.
+std::string reducing_build(const FigureOutput& earlier, double r) {
+    for (const char* key : {"from_kept_results", "from_earlier_reduction"})
+        for (const json& entry : earlier.data.value(key, json::array()))
+            if (entry.at("restitution").get<double>() == r)
+                return entry.at("version").get<std::string>();
+    return earlier.data.value("provenance", json::object()).value("version", std::string("?"));
+}
+
+// Results in the order of fdr_restitutions(), as figure11 lays them out.
+void sort_by_restitution(std::vector<json>& results) {
     const auto& order = fdr_restitutions();
     auto rank = [&](const json& result) {
         return std::find(order.begin(), order.end(), result.at("restitution").get<double>()) -
@@ -1198,7 +1190,37 @@ void carry_earlier_fig11(FigureOutput& reduced, const FigureOutput& earlier) {
     };
     std::stable_sort(results.begin(), results.end(),
                      [&](const json& a, const json& b) { return rank(a) < rank(b); });
+}
+
+} // namespace
+
+void carry_earlier_fig11(FigureOutput& reduced, const FigureOutput& earlier) {
+    if (reduced.figure != 11 || earlier.figure != 11 || !reduced.data.contains("pending")) return;
+    std::vector<json> results = fig11_results(reduced);
+    json carried = json::array();
+    std::vector<double> pending;
+    try {
+        const std::vector<json> earlier_results = fig11_results(earlier);
+        for (const json& entry : reduced.data.at("pending")) {
+            const double r = entry.get<double>();
+            const auto found =
+                std::find_if(earlier_results.begin(), earlier_results.end(),
+                             [&](const json& e) { return e.at("restitution").get<double>() == r; });
+            if (found == earlier_results.end()) {
+                pending.push_back(r);
+                continue;
+            }
+            results.push_back(*found);
+            carried.push_back({{"restitution", r}, {"version", reducing_build(earlier, r)}});
+        }
+    } catch (const json::exception& e) {
+        throw ConfigError("figures/fig11.json: not as reproduce wrote it (" +
+                          std::string(e.what()) + ")");
+    }
+    if (carried.empty()) return;
+    sort_by_restitution(results);
     FigureOutput merged = fig11_from_results(results, pending);
+    // What the reduction adds besides the figure itself (figure, scale, from_kept_results).
     for (const auto& [key, value] : reduced.data.items())
         if (key != "title" && key != "panels" && key != "pending") merged.data[key] = value;
     merged.data["from_earlier_reduction"] = carried;

@@ -62,6 +62,8 @@ LedgerTotals read_ledger(const std::string& out) {
         totals.events += entry.value("events", 0.0);
         if (entry.value("rank", 0) != 0) continue;
         totals.wall_seconds += entry.value("wall_seconds", 0.0);
+        totals.thread_seconds +=
+            entry.value("wall_seconds", 0.0) * entry.value("threads", 1) * entry.value("ranks", 1);
         ++totals.runs;
         if (!entry.value("finished", false)) ++totals.unfinished;
     }

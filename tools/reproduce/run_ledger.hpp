@@ -28,10 +28,11 @@ class RunLedger {
     std::chrono::steady_clock::time_point start_, last_write_;
 };
 
-// The runs/ entries of a campaign folder, summed: wall seconds (rank 0's), events (all ranks'),
-// runs (rank 0's) and how many of those did not finish.
+// The runs/ entries of a campaign folder, summed: wall seconds (rank 0's), thread seconds (rank
+// 0's wall seconds x its threads x ranks), events (all ranks'), runs (rank 0's) and how many of
+// those did not finish.
 struct LedgerTotals {
-    double wall_seconds = 0.0, events = 0.0;
+    double wall_seconds = 0.0, thread_seconds = 0.0, events = 0.0;
     int runs = 0, unfinished = 0;
 };
 LedgerTotals read_ledger(const std::string& out);

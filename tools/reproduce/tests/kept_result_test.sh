@@ -69,8 +69,7 @@ grep -q "^$kept: Fig. 11 result kept; nothing to run$" "$work/status.txt" &&
 cp -r "$work/full" "$work/one_less"
 rm "$work"/one_less/scenes/*/fig11.json
 status "$work/one_less" > "$work/status.txt"
-grep -q "^left: 0 tasks" "$work/status.txt" &&
-  grep -q "^left at the rate measured so far: ~0.0 h at [0-9.e+]* events/s" "$work/status.txt" ||
+grep -q "^left: 0 tasks" "$work/status.txt" ||
   { echo "--status: the full folder has work left" >&2; cat "$work/status.txt" >&2; exit 1; }
 rm "$work/one_less/scenes/$rerun/plus_3.bin"
 files() { (cd "$1" && find . -type f -exec md5sum {} + | sort); }
@@ -80,6 +79,22 @@ status "$work/one_less" > "$work/status.txt"
 grep -q "^$rerun: master done, stationary 12/12, plus 11/12, minus 12/12; left" "$work/status.txt" &&
   grep -q "^left: 1 tasks" "$work/status.txt" ||
   { echo "--status with one realization removed:" >&2; cat "$work/status.txt" >&2; exit 1; }
+# The measured rate: runs/' events per thread second (the full run used 2 threads) on the one
+# thread of this --status, and the events left at that rate.
+/usr/bin/python3 - "$work/one_less" "$work/status.txt" <<'PY' || { cat "$work/status.txt" >&2; exit 1; }
+import glob, json, re, sys
+runs = [json.load(open(f)) for f in glob.glob(sys.argv[1] + "/runs/*.json")]
+events = sum(r["events"] for r in runs)
+thread_seconds = sum(r["wall_seconds"] * r["threads"] * r["ranks"] for r in runs if r["rank"] == 0)
+text = open(sys.argv[2]).read()
+left = float(re.search(r"^left: 1 tasks, ~([0-9.e+-]+) events", text, re.M).group(1))
+hours, rate = map(float, re.search(r"^left at the rate measured so far: ~([0-9.e+-]+) h at "
+                                   r"([0-9.e+-]+) events/s \(runs/: events per thread second x 1 "
+                                   r"threads x 1 ranks\)$", text, re.M).groups())
+expected = events / thread_seconds
+if abs(rate / expected - 1) > 5e-3 or abs(hours / (left / rate / 3600) - 1) > 1e-2:
+    sys.exit(f"measured rate {rate} (expected {expected}), {hours} h for {left} events")
+PY
 status_exit=0
 "$reproduce" --scale tiny --status --out "$work/none" 2>/dev/null || status_exit=$?
 [ "$status_exit" = 2 ] && [ ! -e "$work/none" ] || { echo "--status without a campaign: exit $status_exit" >&2; exit 1; }
@@ -192,34 +207,60 @@ echo "--keep-earlier: an unreducible figure keeps its earlier data and claims (f
 without_keys() { # the figure without the lists of where its restitutions came from
   /usr/bin/python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d.pop(k,None) for k in ("from_kept_results","from_earlier_reduction")]; print(json.dumps(d,sort_keys=True))' "$1"
 }
+edit_json() { # edit_json FILE PYTHON: run PYTHON on the JSON d of FILE and write it back
+  /usr/bin/python3 -c 'import json,sys; p=sys.argv[1]; d=json.load(open(p)); exec(sys.argv[2]); open(p,"w").write(json.dumps(d,indent=1)+"\n")' "$1" "$2"
+}
 rebuild "$work/carried"
-rm "$work/carried/scenes/$kept/fig11.json" # pending now: r = 0.992 and r = 0.99
+# Pending now: r = 0.996 (between kept ones), 0.992 and 0.99.
+rm "$work/carried/scenes/$kept/fig11.json" "$work/carried/scenes/r0.996_g0.001/fig11.json"
 cp -r "$work/full/figures" "$work/carried/"
 "$reproduce" "${args[@]}" --report-only --out "$work/carried"
-pending_is "$work/carried" '[0.992, 0.99]' || { echo "without --keep-earlier: pending is not [0.992, 0.99]" >&2; exit 1; }
+pending_is "$work/carried" '[0.996, 0.992, 0.99]' || { echo "without --keep-earlier: not the three pending" >&2; exit 1; }
 cp "$work/full/figures/"* "$work/carried/figures/"
+edit_json "$work/carried/figures/fig11.json" 'd["provenance"]["version"]="earlier-build"'
 "$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
 [ "$(without_keys "$work/full/figures/fig11.json")" = "$(without_keys "$work/carried/figures/fig11.json")" ] ||
-  { echo "--keep-earlier: the figure with two restitutions carried differs from the full one" >&2; exit 1; }
+  { echo "--keep-earlier: the figure with three restitutions carried differs from the full one" >&2; exit 1; }
 cmp "$work/full/figures/claims.json" "$work/carried/figures/claims.json"
-grep -q "Figure 11: kept from an earlier reduction.*: r = 0.992 (reduced by [^)]*) r = 0.99 (reduced by" "$work/carried/figures/REPORT.md" ||
-  { echo "REPORT.md does not name the restitutions carried from the earlier reduction" >&2; exit 1; }
-# Carrying again from what it wrote changes nothing; an earlier figure that lacks a restitution
-# leaves it pending and names the build of a restitution it took from a kept result.
+grep -q "Figure 11: kept from an earlier reduction.*: r = 0.996 (reduced by earlier-build) r = 0.992 (reduced by earlier-build) r = 0.99 (reduced by earlier-build)\.$" "$work/carried/figures/REPORT.md" ||
+  { echo "REPORT.md does not name the restitutions carried with their build" >&2; exit 1; }
+# Carrying again from what it wrote changes nothing.
 cp "$work/carried/figures/fig11.json" "$work/carried_once.json"
 "$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
 cmp "$work/carried_once.json" "$work/carried/figures/fig11.json"
+# Only the pending ones are carried: an altered value of a reduced restitution (r = 0.999's
+# T_eff / T) is not, one of a carried restitution (a claim of r = 0.992) is.
+cp "$work/full/figures/fig11.json" "$work/carried/figures/"
+edit_json "$work/carried/figures/fig11.json" 'd["panels"][-1]["series"][0]["y"][0]=777.5
+[c.update(ours=12345.25) for c in d["claims"] if c["claim"].endswith(", r = 0.992")]'
+"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
+! grep -q "777.5" "$work/carried/figures/fig11.json" && grep -q "12345.25" "$work/carried/figures/claims.json" ||
+  { echo "--keep-earlier: a reduced restitution was carried, or a carried one was not" >&2; exit 1; }
+# An earlier figure that lacks a restitution leaves it pending, and a restitution it took from a
+# kept result is named with that result's build.
 rm -r "$work/carried/figures" && cp -r "$work/interim/figures" "$work/carried/" # r = 0.99 pending
+edit_json "$work/carried/figures/fig11.json" 'd["provenance"]["version"]="earlier-build"
+[k.update(version="kept-build-"+str(k["restitution"])) for k in d["from_kept_results"]]'
 "$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
 pending_is "$work/carried" '[0.99]' || { echo "--keep-earlier: an earlier pending restitution is not pending" >&2; exit 1; }
-version=$(/usr/bin/python3 -c 'import json,sys; print([k["version"] for k in json.load(open(sys.argv[1]))["from_kept_results"] if k["restitution"]==0.992][0])' "$work/interim/figures/fig11.json")
-grep -q "Figure 11: kept from an earlier reduction.*: r = 0.992 (reduced by $version)\.$" "$work/carried/figures/REPORT.md" ||
-  { echo "REPORT.md: r = 0.992 not named with the build of its kept result ($version)" >&2; exit 1; }
-# Power: a claim of the earlier figure that names none of its restitutions is refused.
-cp "$work/full/figures/fig11.json" "$work/carried/figures/"
-/usr/bin/python3 -c 'import json,sys; p=sys.argv[1]; d=json.load(open(p)); d["claims"][0]["claim"]="no restitution"; open(p,"w").write(json.dumps(d,indent=1)+"\n")' "$work/carried/figures/fig11.json"
-status=0
-"$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried" 2>"$work/carried.err" || status=$?
-[ "$status" = 2 ] && grep -q "names 0 of its restitutions" "$work/carried.err" ||
-  { echo "a claim without its restitution: exit $status" >&2; cat "$work/carried.err" >&2; exit 1; }
+grep -q "Figure 11: kept from an earlier reduction.*: r = 0.996 (reduced by kept-build-0.996) r = 0.992 (reduced by kept-build-0.992)\.$" "$work/carried/figures/REPORT.md" ||
+  { echo "REPORT.md: the carried restitutions not named with their builds" >&2; exit 1; }
+# Power: an earlier figure not as reproduce writes it is refused (exit 2, nothing written): a
+# claim naming none of its restitutions, a restitution without claims, no panels, a restitution
+# that is not a number, a build that is not a string.
+refused_earlier() { # refused_earlier PYTHON MESSAGE
+  cp "$work/full/figures/"* "$work/carried/figures/"
+  edit_json "$work/carried/figures/fig11.json" "$1"
+  local before status=0
+  before=$(files "$work/carried")
+  "$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried" 2>"$work/carried.err" || status=$?
+  [ "$status" = 2 ] && grep -q "$2" "$work/carried.err" && [ "$(wc -l < "$work/carried.err")" = 1 ] ||
+    { echo "earlier figure edited by '$1': exit $status, expected 2 with '$2'" >&2; cat "$work/carried.err" >&2; exit 1; }
+  [ "$(files "$work/carried")" = "$before" ] || { echo "'$1': the folder was written" >&2; exit 1; }
+}
+refused_earlier 'd["claims"][-1]["claim"]="no restitution"' "names 0 of its restitutions"
+refused_earlier 'import re; d["claims"]=[c for c in d["claims"] if not re.search(r", r = 0[.]99(,|$)", c["claim"])]' "no claim names r = 0.99$"
+refused_earlier 'd["panels"]=[]' "no panels"
+refused_earlier 'd["panels"][-1]["series"][0]["x"][4]="a"' "not as reproduce wrote it"
+refused_earlier 'd["from_earlier_reduction"]=[{"restitution": 0.992, "version": 5}]' "not as reproduce wrote it"
 echo "--keep-earlier: Fig. 11's pending restitutions carried from the earlier figure, as reduced"
