@@ -215,6 +215,17 @@ Claim p_claim(int figure, const std::string& claim, const analysis::ChiSquareSum
     return {figure, claim, "holds", s.p_value, 0.0, agree, criterion};
 }
 
+Claim joint_claim(int figure, const std::string& claim, const analysis::JointTest& t) {
+    char criterion[160];
+    const bool agree = t.p_value > agree_p;
+    std::snprintf(criterion, sizeof criterion,
+                  "Hotelling T2 = %.1f over %zu points from %zu groups, p = %.3g (F(%zu, %zu)) %s "
+                  "%.0e",
+                  t.t_square, t.points, t.groups, t.p_value, t.points, t.groups - t.points,
+                  agree ? ">" : "<=", agree_p);
+    return {figure, claim, "holds", t.p_value, 0.0, agree, criterion};
+}
+
 // Weighted least squares y = a + b x; returns {a, b, error a, error b}.
 std::array<double, 4> line_fit(const std::vector<double>& x, const std::vector<double>& y,
                                const std::vector<double>& error) {
@@ -796,7 +807,31 @@ struct FdrPanel {
     std::optional<analysis::ChiSquareSummary> matched;
     std::optional<analysis::FdrScale> scale;
     std::vector<analysis::FdrScale> per_sign; // +dg, -dg
+    std::optional<analysis::JointTest> joint; // the matched comparison's bins, jointly
 };
+
+// chi'' minus the window-matched prediction on the bins of the matched band statistic, tested
+// jointly over the groups: the delete-one-group replicates of both sides (stationary and step
+// realizations of one index share a group and their random numbers up to the step) give their
+// covariance across bins and sides, which the band's sum of z^2 leaves out. Statistical errors
+// only (the +-dg remainder bound is not in it). None with too few groups for the bins.
+std::optional<analysis::JointTest> joint_fdr_test(const analysis::FdrComparison& matched,
+                                                  const verify::ResponseMeasurement& m,
+                                                  const WindowedPrediction& prediction,
+                                                  const std::vector<int>& used) {
+    const std::size_t groups = m.imag_replicates.size();
+    if (groups == 0 || groups != prediction.replicates.size()) return std::nullopt;
+    std::vector<double> difference;
+    std::vector<std::vector<double>> replicates(groups);
+    for (std::size_t j = 0; j < used.size(); ++j) {
+        if (!used[j]) continue;
+        difference.push_back(matched.rhs[j] - matched.lhs[j]);
+        for (std::size_t g = 0; g < groups; ++g)
+            replicates[g].push_back(m.imag_replicates[g][j] - prediction.replicates[g][j]);
+    }
+    if (difference.empty() || groups <= difference.size()) return std::nullopt;
+    return analysis::hotelling_jackknife(difference, replicates);
+}
 
 // `fdr` with the window-matched prediction as its left side and `response` (chi'' on the same
 // grid) as its right side, scored.
@@ -853,7 +888,8 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                  band,
                  std::nullopt,
                  std::nullopt,
-                 {}};
+                 {},
+                 std::nullopt};
     auto cached = d.predictions.find(prefix);
     if (cached == d.predictions.end())
         cached =
@@ -864,7 +900,9 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
     const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
     const auto matched =
         matched_comparison(fdr, m.response, predictions->average, lhs_dof, m.response_error_dof);
-    out.matched = analysis::fdr_band_statistic(matched, low, high, stride);
+    std::vector<int> used;
+    out.matched = analysis::fdr_band_statistic(matched, low, high, stride, &used);
+    out.joint = joint_fdr_test(matched, m, predictions->average, used);
     out.scale = matched_scale(matched, predictions->average, low, high, stride);
     json t_fdr{{"ratio", out.scale->ratio}, {"error", out.scale->error}};
     for (const double sign : {1.0, -1.0}) {
@@ -984,6 +1022,13 @@ Fig11Result fig11_result(Campaign& campaign, SceneData& d) {
                                    "FDR holds near the peak (omega_hat in [1, 4]), " + label_r(r) +
                                        ", chi'' against the FDR through the response window",
                                    *p.matched));
+    if (p.joint)
+        f.claims.push_back(joint_claim(11,
+                                       "FDR holds near the peak (omega_hat in [1, 4]), jointly "
+                                       "over the groups (every correlation between bins and "
+                                       "sides; statistical errors only), " +
+                                           label_r(r),
+                                       *p.joint));
     const double t = d.stationary.kinetic.mean, te = d.stationary.temperature.mean;
     if (p.scale) {
         // The same fit read with the granular temperature T = K instead of T_eff: the FDR the

@@ -183,10 +183,23 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
             analysis::mean_relaxation(group_means(heights, groups), response_options);
         taper_window(heights, integration_samples);
         const auto means = group_means(heights, groups);
-        (sign > 0 ? m.plus : m.minus) =
-            scaling
-                ? analysis::linear_response_by_scaling(means, grid, response_options, scene.gravity)
-                : analysis::step_response_spectrum(means, grid, response_options);
+        auto estimate = [&](const std::vector<std::vector<double>>& records) {
+            return scaling ? analysis::linear_response_by_scaling(records, grid, response_options,
+                                                                  scene.gravity)
+                           : analysis::step_response_spectrum(records, grid, response_options);
+        };
+        (sign > 0 ? m.plus : m.minus) = estimate(means);
+        // Realization i is in group i % groups for every kind, so the replicates line up with
+        // the stationary side's.
+        if (groups >= 2 && groups < runs.size())
+            for (std::size_t g = 0; g < groups; ++g) {
+                auto others = means;
+                others.erase(others.begin() + static_cast<std::ptrdiff_t>(g));
+                const auto imag = estimate(others).imag_part;
+                if (m.imag_replicates.size() < groups) m.imag_replicates.emplace_back(imag.size());
+                for (std::size_t k = 0; k < imag.size(); ++k)
+                    m.imag_replicates[g][k] += 0.5 * imag[k];
+            }
     }
     m.response = m.plus;
     for (std::size_t k = 0; k < grid.count; ++k) {

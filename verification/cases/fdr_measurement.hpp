@@ -49,6 +49,9 @@ struct ResponseMeasurement {
     // The dofs of response's error, from each sign's G group means: 2 (G - 1), the
     // Welch-Satterthwaite value when the two signs' errors are equal (their upper bound).
     double response_error_dof = 0.0;
+    // chi'' of `response` from every group but one, one per group (empty without groups): for
+    // tests that carry the correlations between frequencies and with the stationary side.
+    std::vector<std::vector<double>> imag_replicates;
     double events = 0.0;
 };
 

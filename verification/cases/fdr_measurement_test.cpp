@@ -56,5 +56,19 @@ TEST(ReduceResponse, TheEstimateIsTheMeanOfBothSignsWithTheirErrorsInQuadrature)
     }
 }
 
+TEST(ReduceResponse, DeleteOneGroupReplicatesOfTheAverageOfBothSigns) {
+    // The estimator is linear in the group means, so the mean of its delete-one-group replicates
+    // is the estimate itself; one sign alone would miss it by half the other's.
+    const ResponseMeasurement m = reduce(12, 4);
+    ASSERT_EQ(m.imag_replicates.size(), 4u);
+    for (std::size_t k = 0; k < m.response.imag_part.size(); ++k) {
+        double mean = 0.0;
+        for (const auto& r : m.imag_replicates) mean += r.at(k) / 4.0;
+        EXPECT_NEAR(mean, m.response.imag_part[k], 1e-12 * std::fabs(m.response.imag_part[k]));
+        EXPECT_NE(m.imag_replicates[0][k], m.response.imag_part[k]);
+    }
+    EXPECT_TRUE(reduce(12, 0).imag_replicates.empty());
+}
+
 } // namespace
 } // namespace gfdr::verify

@@ -1,6 +1,8 @@
 #include "statistics.hpp"
 
 #include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,6 +58,41 @@ std::vector<double> covariance_of_mean(const std::vector<std::vector<double>>& s
             c[j * d + i] = c[i * d + j];
         }
     return c;
+}
+
+JointTest hotelling_jackknife(std::span<const double> estimate,
+                              const std::vector<std::vector<double>>& replicates) {
+    const std::size_t k = estimate.size(), groups = replicates.size();
+    if (k == 0 || groups <= k)
+        throw std::invalid_argument("hotelling_jackknife: needs groups (" + std::to_string(groups) +
+                                    ") > points (" + std::to_string(k) + ") >= 1");
+    std::vector<double> mean(k, 0.0);
+    for (const auto& r : replicates) {
+        if (r.size() != k) throw std::invalid_argument("hotelling_jackknife: replicate length");
+        for (std::size_t i = 0; i < k; ++i) mean[i] += r[i] / static_cast<double>(groups);
+    }
+    std::vector<double> covariance(k * k, 0.0), solution(estimate.begin(), estimate.end());
+    const double factor = static_cast<double>(groups - 1) / static_cast<double>(groups);
+    for (const auto& r : replicates)
+        for (std::size_t i = 0; i < k; ++i)
+            for (std::size_t j = 0; j < k; ++j)
+                covariance[i * k + j] += factor * (r[i] - mean[i]) * (r[j] - mean[j]);
+    gsl_matrix_view c = gsl_matrix_view_array(covariance.data(), k, k);
+    gsl_vector_view x = gsl_vector_view_array(solution.data(), k);
+    // GSL's default handler aborts; a singular covariance is the caller's input error here.
+    gsl_error_handler_t* previous = gsl_set_error_handler_off();
+    const int status = gsl_linalg_cholesky_decomp1(&c.matrix);
+    if (status == GSL_SUCCESS) gsl_linalg_cholesky_svx(&c.matrix, &x.vector);
+    gsl_set_error_handler(previous);
+    if (status != GSL_SUCCESS)
+        throw std::invalid_argument("hotelling_jackknife: covariance not positive definite");
+    JointTest test;
+    test.points = k;
+    test.groups = groups;
+    for (std::size_t i = 0; i < k; ++i) test.t_square += estimate[i] * solution[i];
+    const double n = static_cast<double>(groups), p = static_cast<double>(k);
+    test.p_value = gsl_cdf_fdist_Q((n - p) / (p * (n - 1.0)) * test.t_square, p, n - p);
+    return test;
 }
 
 double welch_satterthwaite_dof(double v1, double nu1, double v2, double nu2) {

@@ -29,6 +29,20 @@ double jackknife_variance(std::span<const double> replicates);
 // / R. samples[r] is the r-th realization's vector (all of length d, R ≥ 2).
 std::vector<double> covariance_of_mean(const std::vector<std::vector<double>>& samples);
 
+// Hotelling's test that k correlated estimates are all zero, with their covariance from G
+// delete-one-group jackknife replicates (each a k-vector computed without one group):
+//   T² = d^T C⁻¹ d,  C = (G − 1)/G · Σ_g (d_g − d̄)(d_g − d̄)^T,
+// and (G − k) / (k (G − 1)) T² ~ F(k, G − k) for Gaussian group means (for a mean over groups
+// C is their sample covariance / G exactly). Unlike a sum of z², it carries every correlation
+// between the estimates. Needs G > k ≥ 1 and C positive definite (std::invalid_argument).
+struct JointTest {
+    double t_square = 0.0;
+    std::size_t points = 0, groups = 0;
+    double p_value = 1.0; // P(F(k, G − k) ≥ (G − k) T² / (k (G − 1)))
+};
+JointTest hotelling_jackknife(std::span<const double> estimate,
+                              const std::vector<std::vector<double>>& replicates);
+
 // Welch–Satterthwaite degrees of freedom of σ₁² + σ₂² with ν₁, ν₂-dof estimates.
 double welch_satterthwaite_dof(double variance_1, double dof_1, double variance_2, double dof_2);
 

@@ -84,6 +84,80 @@ TEST(Statistics, MatchedChiSquareIsCalibratedForTScores) {
     EXPECT_GT(naive_9, 0.1);
 }
 
+// Delete-one-group means of G group values of a k-vector: the jackknife replicates of their mean.
+std::vector<std::vector<double>> delete_one_means(const std::vector<std::vector<double>>& groups) {
+    const std::size_t n = groups.size(), k = groups[0].size();
+    std::vector<double> sum(k, 0.0);
+    for (const auto& g : groups)
+        for (std::size_t i = 0; i < k; ++i) sum[i] += g[i];
+    std::vector<std::vector<double>> replicates(n, std::vector<double>(k));
+    for (std::size_t g = 0; g < n; ++g)
+        for (std::size_t i = 0; i < k; ++i) replicates[g][i] = (sum[i] - groups[g][i]) / (n - 1.0);
+    return replicates;
+}
+
+// Rejection rate at p < 0.05 of hotelling_jackknife on G = 16 groups of k = 6 strongly
+// correlated Gaussian values (bin i = 0.8 bin i-1 + noise, as neighbouring frequencies) whose
+// mean is `shift` (in units of each value's standard deviation / sqrt(G), its standard error).
+double hotelling_rejections(double shift, int trials, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal;
+    const std::size_t groups = 16, k = 6;
+    int rejected = 0;
+    for (int t = 0; t < trials; ++t) {
+        std::vector<std::vector<double>> values(groups, std::vector<double>(k));
+        for (auto& g : values) {
+            double previous = normal(rng);
+            for (std::size_t i = 0; i < k; ++i) {
+                g[i] = previous; // unit variance at every bin
+                previous = 0.8 * previous + 0.6 * normal(rng);
+            }
+            for (double& x : g) x += shift * std::sqrt(double(groups));
+        }
+        const auto replicates = delete_one_means(values);
+        std::vector<double> mean(k, 0.0);
+        for (const auto& g : values)
+            for (std::size_t i = 0; i < k; ++i) mean[i] += g[i] / groups;
+        if (hotelling_jackknife(mean, replicates).p_value < 0.05) ++rejected;
+    }
+    return rejected / double(trials);
+}
+
+TEST(Statistics, HotellingJackknifeIsCalibratedAndHasPower) {
+    // Under the null the rate is 0.05 within its binomial error (2000 trials: +-3.29 sigma =
+    // +-0.016) although the bins are correlated 0.8; a shift of one standard error in every
+    // bin is found far more often.
+    const int trials = 2000;
+    const double null_rate = hotelling_rejections(0.0, trials, 21);
+    const double shifted_rate = hotelling_rejections(1.0, trials, 22);
+    std::printf("[ stats    ] Hotelling jackknife, p < 0.05: null %.4f, shift 1 s.e. %.4f\n",
+                null_rate, shifted_rate);
+    EXPECT_TRUE(within(null_rate, 0.05, test::kZThreshold * std::sqrt(0.05 * 0.95 / trials),
+                       "null rejection rate"));
+    EXPECT_GT(shifted_rate, 0.2);
+}
+
+TEST(Statistics, HotellingJackknifeOfOneValueIsTheTTest) {
+    // k = 1: T^2 = t^2 with t the mean over its standard error, and F(1, G-1) is t^2 with G-1
+    // dof: p = 2 P(t_{G-1} >= |t|).
+    const std::vector<std::vector<double>> groups{{0.3}, {1.1}, {-0.2}, {0.9}, {0.5}, {1.4}};
+    std::vector<double> values;
+    for (const auto& g : groups) values.push_back(g[0]);
+    const MeanAndError m = mean_and_standard_error(values);
+    const JointTest test =
+        hotelling_jackknife(std::vector<double>{m.mean}, delete_one_means(groups));
+    const double t = m.mean / m.standard_error;
+    EXPECT_TRUE(within(test.t_square, t * t, 1e-12, "T^2 = t^2"));
+    EXPECT_TRUE(
+        within(test.p_value, 2.0 * gsl_cdf_tdist_Q(std::fabs(t), 5.0), 1e-10, "p of the t-test"));
+    // Fewer groups than points, or a singular covariance, is refused.
+    EXPECT_THROW(hotelling_jackknife(std::vector<double>{0.0, 0.0}, {{1.0, 2.0}, {2.0, 1.0}}),
+                 std::invalid_argument);
+    EXPECT_THROW(
+        hotelling_jackknife(std::vector<double>{1.0, 1.0}, {{1.0, 1.0}, {2.0, 2.0}, {3.0, 3.0}}),
+        std::invalid_argument);
+}
+
 TEST(Statistics, WelchSatterthwaite) {
     EXPECT_DOUBLE_EQ(welch_satterthwaite_dof(1.0, 10.0, 1.0, 10.0), 20.0);
     EXPECT_TRUE(std::isinf(
