@@ -78,8 +78,9 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
 // only what the other requested figures need of it (nothing for Fig. 11 alone).
 std::string fig11_result_path(const std::string& out, const std::string& scene);
 // Bumped when the Fig. 11 reduction changes what it computes: results kept by an older one are
-// then reduced again (or, without their realizations, left pending).
-inline constexpr int fig11_result_format = 1;
+// then reduced again (or, without their realizations, left pending). 2: the joint test over
+// the groups (2026-12-18).
+inline constexpr int fig11_result_format = 2;
 // The scene's kept result, or nullopt if there is none or it was reduced in another format or
 // from other ensemble sizes than Fig. 11 now needs; throws ConfigError if it is malformed or
 // belongs to another scene, scale or seed.

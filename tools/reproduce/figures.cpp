@@ -812,9 +812,10 @@ struct FdrPanel {
 
 // chi'' minus the window-matched prediction on the bins of the matched band statistic, tested
 // jointly over the groups: the delete-one-group replicates of both sides (stationary and step
-// realizations of one index share a group and their random numbers up to the step) give their
-// covariance across bins and sides, which the band's sum of z^2 leaves out. Statistical errors
-// only (the +-dg remainder bound is not in it). None with too few groups for the bins.
+// realizations of one index branch from the same state: one group) give their covariance
+// across bins and sides, which the band's sum of z^2 leaves out. Statistical errors only (the
+// +-dg remainder bound is not in it). None with too few groups for the bins, or replicates that
+// span fewer directions than bins.
 std::optional<analysis::JointTest> joint_fdr_test(const analysis::FdrComparison& matched,
                                                   const verify::ResponseMeasurement& m,
                                                   const WindowedPrediction& prediction,
@@ -830,7 +831,11 @@ std::optional<analysis::JointTest> joint_fdr_test(const analysis::FdrComparison&
             replicates[g].push_back(m.imag_replicates[g][j] - prediction.replicates[g][j]);
     }
     if (difference.empty() || groups <= difference.size()) return std::nullopt;
-    return analysis::hotelling_jackknife(difference, replicates);
+    try {
+        return analysis::hotelling_jackknife(difference, replicates);
+    } catch (const std::invalid_argument&) {
+        return std::nullopt;
+    }
 }
 
 // `fdr` with the window-matched prediction as its left side and `response` (chi'' on the same
@@ -903,6 +908,11 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
     std::vector<int> used;
     out.matched = analysis::fdr_band_statistic(matched, low, high, stride, &used);
     out.joint = joint_fdr_test(matched, m, predictions->average, used);
+    if (out.joint)
+        out.panel["joint_test"] = {{"t_square", out.joint->t_square},
+                                   {"points", out.joint->points},
+                                   {"groups", out.joint->groups},
+                                   {"p_value", out.joint->p_value}};
     out.scale = matched_scale(matched, predictions->average, low, high, stride);
     json t_fdr{{"ratio", out.scale->ratio}, {"error", out.scale->error}};
     for (const double sign : {1.0, -1.0}) {

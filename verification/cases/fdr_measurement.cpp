@@ -1,6 +1,8 @@
 #include "fdr_measurement.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace gfdr::verify {
 namespace {
@@ -158,6 +160,9 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
                                     std::size_t groups, bool scaling) {
     ResponseMeasurement m;
     m.realizations = static_cast<int>(plus.size());
+    // Realization i is in group i % groups for every kind, so the replicates line up with the
+    // stationary side's.
+    const bool replicated = groups >= 2 && groups < std::min(plus.size(), minus.size());
     const auto integration_samples =
         static_cast<std::size_t>(integration_time / scene.sample_interval + 0.5);
     for (const double sign : {+1.0, -1.0}) {
@@ -189,9 +194,7 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
                            : analysis::step_response_spectrum(records, grid, response_options);
         };
         (sign > 0 ? m.plus : m.minus) = estimate(means);
-        // Realization i is in group i % groups for every kind, so the replicates line up with
-        // the stationary side's.
-        if (groups >= 2 && groups < runs.size())
+        if (replicated)
             for (std::size_t g = 0; g < groups; ++g) {
                 auto others = means;
                 others.erase(others.begin() + static_cast<std::ptrdiff_t>(g));

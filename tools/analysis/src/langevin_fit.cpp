@@ -1,5 +1,7 @@
 #include "langevin_fit.hpp"
 
+#include "gsl_errors.hpp"
+
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
@@ -19,18 +21,6 @@
 namespace gfdr::analysis {
 
 namespace {
-
-// GSL's default error handler aborts; the fit reports failures through its status instead.
-class GslErrorsAsStatus {
-  public:
-    GslErrorsAsStatus() : previous_(gsl_set_error_handler_off()) {}
-    ~GslErrorsAsStatus() { gsl_set_error_handler(previous_); }
-    GslErrorsAsStatus(const GslErrorsAsStatus&) = delete;
-    GslErrorsAsStatus& operator=(const GslErrorsAsStatus&) = delete;
-
-  private:
-    gsl_error_handler_t* previous_;
-};
 
 struct VectorFree {
     void operator()(gsl_vector* v) const { gsl_vector_free(v); }

@@ -1,7 +1,8 @@
 #include "statistics.hpp"
 
+#include "gsl_errors.hpp"
+
 #include <gsl/gsl_cdf.h>
-#include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 
 #include <algorithm>
@@ -66,9 +67,14 @@ JointTest hotelling_jackknife(std::span<const double> estimate,
     if (k == 0 || groups <= k)
         throw std::invalid_argument("hotelling_jackknife: needs groups (" + std::to_string(groups) +
                                     ") > points (" + std::to_string(k) + ") >= 1");
+    auto finite = [](double x) { return std::isfinite(x); };
+    if (!std::all_of(estimate.begin(), estimate.end(), finite))
+        throw std::invalid_argument("hotelling_jackknife: a non-finite estimate");
     std::vector<double> mean(k, 0.0);
     for (const auto& r : replicates) {
-        if (r.size() != k) throw std::invalid_argument("hotelling_jackknife: replicate length");
+        if (r.size() != k || !std::all_of(r.begin(), r.end(), finite))
+            throw std::invalid_argument("hotelling_jackknife: a replicate of another length or "
+                                        "not finite");
         for (std::size_t i = 0; i < k; ++i) mean[i] += r[i] / static_cast<double>(groups);
     }
     std::vector<double> covariance(k * k, 0.0), solution(estimate.begin(), estimate.end());
@@ -79,13 +85,16 @@ JointTest hotelling_jackknife(std::span<const double> estimate,
                 covariance[i * k + j] += factor * (r[i] - mean[i]) * (r[j] - mean[j]);
     gsl_matrix_view c = gsl_matrix_view_array(covariance.data(), k, k);
     gsl_vector_view x = gsl_vector_view_array(solution.data(), k);
-    // GSL's default handler aborts; a singular covariance is the caller's input error here.
-    gsl_error_handler_t* previous = gsl_set_error_handler_off();
-    const int status = gsl_linalg_cholesky_decomp1(&c.matrix);
-    if (status == GSL_SUCCESS) gsl_linalg_cholesky_svx(&c.matrix, &x.vector);
-    gsl_set_error_handler(previous);
-    if (status != GSL_SUCCESS)
+    const GslErrorsAsStatus errors_as_status;
+    double rcond = 0.0;
+    gsl_vector* work = gsl_vector_alloc(3 * k);
+    int status = gsl_linalg_cholesky_decomp1(&c.matrix);
+    if (status == GSL_SUCCESS) status = gsl_linalg_cholesky_rcond(&c.matrix, &rcond, work);
+    gsl_vector_free(work);
+    // Replicates that span fewer than k directions (to rounding) test nothing in the others.
+    if (status != GSL_SUCCESS || !(rcond > 1e-12))
         throw std::invalid_argument("hotelling_jackknife: covariance not positive definite");
+    gsl_linalg_cholesky_svx(&c.matrix, &x.vector);
     JointTest test;
     test.points = k;
     test.groups = groups;

@@ -34,7 +34,8 @@ std::vector<double> covariance_of_mean(const std::vector<std::vector<double>>& s
 //   T² = d^T C⁻¹ d,  C = (G − 1)/G · Σ_g (d_g − d̄)(d_g − d̄)^T,
 // and (G − k) / (k (G − 1)) T² ~ F(k, G − k) for Gaussian group means (for a mean over groups
 // C is their sample covariance / G exactly). Unlike a sum of z², it carries every correlation
-// between the estimates. Needs G > k ≥ 1 and C positive definite (std::invalid_argument).
+// between the estimates. Needs G > k ≥ 1, finite values and C positive definite with a
+// reciprocal condition number above 1e-12 (std::invalid_argument otherwise).
 struct JointTest {
     double t_square = 0.0;
     std::size_t points = 0, groups = 0;

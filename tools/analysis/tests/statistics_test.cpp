@@ -98,21 +98,21 @@ std::vector<std::vector<double>> delete_one_means(const std::vector<std::vector<
 
 // Rejection rate at p < 0.05 of hotelling_jackknife on G = 16 groups of k = 6 strongly
 // correlated Gaussian values (bin i = 0.8 bin i-1 + noise, as neighbouring frequencies) whose
-// mean is `shift` (in units of each value's standard deviation / sqrt(G), its standard error).
+// mean is shift_i = +-`shift` standard errors, alternating from bin to bin.
 double hotelling_rejections(double shift, int trials, unsigned seed) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> normal;
     const std::size_t groups = 16, k = 6;
+    const double standard_error = 1.0 / std::sqrt(double(groups)); // of the mean of unit values
     int rejected = 0;
     for (int t = 0; t < trials; ++t) {
         std::vector<std::vector<double>> values(groups, std::vector<double>(k));
         for (auto& g : values) {
             double previous = normal(rng);
             for (std::size_t i = 0; i < k; ++i) {
-                g[i] = previous; // unit variance at every bin
+                g[i] = previous + (i % 2 ? -shift : shift) * standard_error; // unit variance
                 previous = 0.8 * previous + 0.6 * normal(rng);
             }
-            for (double& x : g) x += shift * std::sqrt(double(groups));
         }
         const auto replicates = delete_one_means(values);
         std::vector<double> mean(k, 0.0);
@@ -125,16 +125,17 @@ double hotelling_rejections(double shift, int trials, unsigned seed) {
 
 TEST(Statistics, HotellingJackknifeIsCalibratedAndHasPower) {
     // Under the null the rate is 0.05 within its binomial error (2000 trials: +-3.29 sigma =
-    // +-0.016) although the bins are correlated 0.8; a shift of one standard error in every
-    // bin is found far more often.
+    // +-0.016) although the bins are correlated 0.8. A shift of one standard error alternating
+    // in sign runs against the correlation, which only a test that carries it sees so clearly.
     const int trials = 2000;
     const double null_rate = hotelling_rejections(0.0, trials, 21);
     const double shifted_rate = hotelling_rejections(1.0, trials, 22);
-    std::printf("[ stats    ] Hotelling jackknife, p < 0.05: null %.4f, shift 1 s.e. %.4f\n",
+    std::printf("[ stats    ] Hotelling jackknife, p < 0.05: null %.4f, alternating shift of 1 "
+                "s.e. %.4f\n",
                 null_rate, shifted_rate);
     EXPECT_TRUE(within(null_rate, 0.05, test::kZThreshold * std::sqrt(0.05 * 0.95 / trials),
                        "null rejection rate"));
-    EXPECT_GT(shifted_rate, 0.2);
+    EXPECT_GT(shifted_rate, 0.5);
 }
 
 TEST(Statistics, HotellingJackknifeOfOneValueIsTheTTest) {
@@ -150,12 +151,43 @@ TEST(Statistics, HotellingJackknifeOfOneValueIsTheTTest) {
     EXPECT_TRUE(within(test.t_square, t * t, 1e-12, "T^2 = t^2"));
     EXPECT_TRUE(
         within(test.p_value, 2.0 * gsl_cdf_tdist_Q(std::fabs(t), 5.0), 1e-10, "p of the t-test"));
-    // Fewer groups than points, or a singular covariance, is refused.
+    // Fewer groups than points, a singular covariance (identical replicates) or a NaN is
+    // refused.
     EXPECT_THROW(hotelling_jackknife(std::vector<double>{0.0, 0.0}, {{1.0, 2.0}, {2.0, 1.0}}),
                  std::invalid_argument);
     EXPECT_THROW(
-        hotelling_jackknife(std::vector<double>{1.0, 1.0}, {{1.0, 1.0}, {2.0, 2.0}, {3.0, 3.0}}),
+        hotelling_jackknife(std::vector<double>{1.0, 1.0}, {{1.0, 2.0}, {1.0, 2.0}, {1.0, 2.0}}),
         std::invalid_argument);
+    EXPECT_THROW(hotelling_jackknife(std::vector<double>{NAN}, {{1.0}, {2.0}, {3.0}}),
+                 std::invalid_argument);
+}
+
+TEST(Statistics, HotellingJackknifeOfTwoValuesByHand) {
+    // k = 2, G = 5: the covariance of the mean S / G from the group values, its inverse by hand,
+    // and p = P(F(2, 3) >= (G - 2) / (2 (G - 1)) T^2).
+    const std::vector<std::vector<double>> groups{
+        {0.3, 1.0}, {1.1, 0.2}, {-0.2, 0.4}, {0.9, 1.5}, {0.5, -0.3}};
+    const double g = 5.0;
+    double mx = 0, my = 0;
+    for (const auto& v : groups) {
+        mx += v[0] / g;
+        my += v[1] / g;
+    }
+    double sxx = 0, syy = 0, sxy = 0; // sample covariance of the group values
+    for (const auto& v : groups) {
+        sxx += (v[0] - mx) * (v[0] - mx) / (g - 1);
+        syy += (v[1] - my) * (v[1] - my) / (g - 1);
+        sxy += (v[0] - mx) * (v[1] - my) / (g - 1);
+    }
+    const double a = sxx / g, b = sxy / g, d = syy / g, det = a * d - b * b;
+    const double t_square = (d * mx * mx - 2 * b * mx * my + a * my * my) / det;
+    const JointTest test =
+        hotelling_jackknife(std::vector<double>{mx, my}, delete_one_means(groups));
+    EXPECT_TRUE(within(test.t_square, t_square, 1e-12, "T^2 by hand"));
+    EXPECT_TRUE(within(test.p_value, gsl_cdf_fdist_Q((g - 2) / (2 * (g - 1)) * t_square, 2, g - 2),
+                       1e-10, "p from F(2, 3)"));
+    EXPECT_EQ(test.points, 2u);
+    EXPECT_EQ(test.groups, 5u);
 }
 
 TEST(Statistics, WelchSatterthwaite) {
