@@ -275,7 +275,7 @@ verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d,
     auto m = verify::reduce_response(d.scene, step, campaign.runs(d, prefix + "plus"),
                                      campaign.runs(d, prefix + "minus"),
                                      s.integration * d.base.time_scale, response_grid(d),
-                                     d.stationary.height.mean, campaign.groups(), !small);
+                                     d.stationary.height_groups, campaign.groups(), !small);
     // The +-dg average cancels the first order in dg; dg/g times the half-difference bounds the
     // rest and joins the errors as a systematic.
     for (std::size_t j = 0; bound_remainder && j < m.response.imag_part.size(); ++j) {

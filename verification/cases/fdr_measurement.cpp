@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
+#include <string>
 
 namespace gfdr::verify {
 namespace {
@@ -13,21 +15,30 @@ namespace {
 // stationary runs, 0 for V_z), so removing the part of Z(t) linear in them, with coefficients
 // fitted by least squares across realizations at each t, leaves the mean unchanged and
 // shrinks the variance by the fraction the controls explain.
+// The coefficients are fitted on the realizations outside group `excluded` of `groups` (all of
+// them when `excluded` is no group), so that a delete-one-group replicate refits them without
+// the group it leaves out, as it leaves it out of `stationary_height`.
 void remove_initial_fluctuation(std::vector<std::vector<double>>& heights,
-                                const std::vector<double>& velocity0, double stationary_height) {
+                                const std::vector<double>& velocity0, double stationary_height,
+                                std::size_t groups, std::size_t excluded) {
     const std::size_t realizations = heights.size();
     std::size_t length = heights[0].size();
     for (const auto& h : heights) length = std::min(length, h.size());
     std::vector<double> x(realizations), v(realizations);
-    double mx = 0, mv = 0;
+    std::vector<std::size_t> fitted;
     for (std::size_t r = 0; r < realizations; ++r) {
         x[r] = heights[r][0] - stationary_height;
         v[r] = velocity0[r];
-        mx += x[r] / realizations;
-        mv += v[r] / realizations;
+        if (groups == 0 || r % groups != excluded) fitted.push_back(r);
+    }
+    const double n = static_cast<double>(fitted.size());
+    double mx = 0, mv = 0;
+    for (const std::size_t r : fitted) {
+        mx += x[r] / n;
+        mv += v[r] / n;
     }
     double sxx = 0, svv = 0, sxv = 0;
-    for (std::size_t r = 0; r < realizations; ++r) {
+    for (const std::size_t r : fitted) {
         sxx += (x[r] - mx) * (x[r] - mx);
         svv += (v[r] - mv) * (v[r] - mv);
         sxv += (x[r] - mx) * (v[r] - mv);
@@ -35,9 +46,9 @@ void remove_initial_fluctuation(std::vector<std::vector<double>>& heights,
     const double det = sxx * svv - sxv * sxv;
     for (std::size_t t = 0; t < length; ++t) {
         double my = 0;
-        for (std::size_t r = 0; r < realizations; ++r) my += heights[r][t] / realizations;
+        for (const std::size_t r : fitted) my += heights[r][t] / n;
         double sxy = 0, svy = 0;
-        for (std::size_t r = 0; r < realizations; ++r) {
+        for (const std::size_t r : fitted) {
             sxy += (x[r] - mx) * (heights[r][t] - my);
             svy += (v[r] - mv) * (heights[r][t] - my);
         }
@@ -129,7 +140,8 @@ StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Re
     m.effective_temperature = group_means(temperature, groups);
     m.kinetic = mean_error(group_means(kinetic, groups));
     m.temperature = mean_error(m.effective_temperature);
-    m.height = mean_error(group_means(height, groups));
+    m.height_groups = group_means(height, groups);
+    m.height = mean_error(m.height_groups);
     return m;
 }
 
@@ -156,13 +168,27 @@ Scene stepped_scene(const Scene& scene, double relative_step, double sign) {
 ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
                                     const std::vector<Realization>& plus,
                                     const std::vector<Realization>& minus, double integration_time,
-                                    const analysis::FrequencyGrid& grid, double stationary_height,
+                                    const analysis::FrequencyGrid& grid,
+                                    const std::vector<double>& stationary_heights,
                                     std::size_t groups, bool scaling) {
     ResponseMeasurement m;
     m.realizations = static_cast<int>(plus.size());
     // Realization i is in group i % groups for every kind, so the replicates line up with the
     // stationary side's.
     const bool replicated = groups >= 2 && groups < std::min(plus.size(), minus.size());
+    if (stationary_heights.empty() || (replicated && stationary_heights.size() != groups))
+        throw std::invalid_argument("reduce_response: " + std::to_string(groups) +
+                                    " groups need as many stationary heights, not " +
+                                    std::to_string(stationary_heights.size()));
+    // Z_bar (summed as mean_error does), and Z_bar without group `excluded` (a replicate's).
+    auto stationary_height = [&](std::size_t excluded) {
+        const std::size_t size = stationary_heights.size();
+        const auto count = static_cast<double>(size - (excluded < size ? 1 : 0));
+        double mean = 0.0;
+        for (std::size_t g = 0; g < size; ++g)
+            if (g != excluded) mean += stationary_heights[g] / count;
+        return mean;
+    };
     const auto integration_samples =
         static_cast<std::size_t>(integration_time / scene.sample_interval + 0.5);
     for (const double sign : {+1.0, -1.0}) {
@@ -178,7 +204,9 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
         }
         // Control variates and the taper act on each realization (both are linear in its
         // record given the fitted coefficients), the estimators on the group means.
-        remove_initial_fluctuation(heights, velocity0, stationary_height);
+        const auto uncorrected = heights;
+        remove_initial_fluctuation(heights, velocity0, stationary_height(stationary_heights.size()),
+                                   groups, groups);
         analysis::StepResponseOptions response_options;
         response_options.sample_interval = scene.sample_interval;
         response_options.total_mass = scene.particles;
@@ -194,9 +222,15 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
                            : analysis::step_response_spectrum(records, grid, response_options);
         };
         (sign > 0 ? m.plus : m.minus) = estimate(means);
+        // Each replicate is the whole reduction without group g: the control variates refitted
+        // and Z_bar taken without it too (a shared Z_bar would be a common error no replicate
+        // varies, shaped like the relaxation and so like chi'' itself).
         if (replicated)
             for (std::size_t g = 0; g < groups; ++g) {
-                auto others = means;
+                auto corrected = uncorrected;
+                remove_initial_fluctuation(corrected, velocity0, stationary_height(g), groups, g);
+                taper_window(corrected, integration_samples);
+                auto others = group_means(corrected, groups);
                 others.erase(others.begin() + static_cast<std::ptrdiff_t>(g));
                 const auto imag = estimate(others).imag_part;
                 if (m.imag_replicates.size() < groups) m.imag_replicates.emplace_back(imag.size());
@@ -236,7 +270,7 @@ ResponseMeasurement measure_response(const Scene& scene, const EngineState& star
         });
     }
     ResponseMeasurement m = reduce_response(scene, relative_step, runs[0], runs[1],
-                                            integration_time, grid, stationary_height);
+                                            integration_time, grid, {stationary_height});
     m.realizations = realizations;
     return m;
 }

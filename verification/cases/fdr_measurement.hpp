@@ -14,6 +14,7 @@ struct StationaryMeasurement {
     analysis::SpectrumEstimate spectrum;       // of Z (per realization kept)
     std::vector<double> effective_temperature; // M <V_z^2> per realization
     MeanError kinetic, temperature, height;    // K, T_eff, Z over realizations
+    std::vector<double> height_groups;         // each group's mean Z (height's values)
     double events = 0.0;
 };
 
@@ -49,7 +50,8 @@ struct ResponseMeasurement {
     // The dofs of response's error, from each sign's G group means: 2 (G - 1), the
     // Welch-Satterthwaite value when the two signs' errors are equal (their upper bound).
     double response_error_dof = 0.0;
-    // chi'' of `response` from every group but one, one per group (empty without groups): for
+    // chi'' of `response` from every group but one, one per group (empty without groups), each
+    // the whole reduction again without that group (control variates and Z_bar included): for
     // tests that carry the correlations between frequencies and with the stationary side.
     std::vector<std::vector<double>> imag_replicates;
     double events = 0.0;
@@ -60,10 +62,14 @@ Scene stepped_scene(const Scene& scene, double relative_step, double sign);
 
 // chi(omega; g) from recorded step realizations of both signs (see measure_response); with
 // scaling = false, chi(omega; g, g + dg) of Eq. (chideltag) itself, without the scaling relation.
+// `stationary_heights`: the stationary side's mean Z per group (Z_bar is their mean), one per
+// group when the step realizations are grouped (`groups` >= 2): the replicate without group g
+// leaves it out of Z_bar too. Throws std::invalid_argument if their number does not fit.
 ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
                                     const std::vector<Realization>& plus,
                                     const std::vector<Realization>& minus, double integration_time,
-                                    const analysis::FrequencyGrid& grid, double stationary_height,
+                                    const analysis::FrequencyGrid& grid,
+                                    const std::vector<double>& stationary_heights,
                                     std::size_t groups = 0, bool scaling = true);
 
 // Linear response from steps g -> g (1 +- relative_step) at t = 0 of the record, through the

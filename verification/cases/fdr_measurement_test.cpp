@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 namespace gfdr::verify {
 namespace {
@@ -23,14 +25,37 @@ std::vector<Realization> step_records(int count, double sign, std::uint64_t seed
     return runs;
 }
 
-ResponseMeasurement reduce(int per_sign, std::size_t groups) {
+Scene step_scene() {
     Scene scene;
     scene.particles = 100;
     scene.gravity = 1e-2;
     scene.sample_interval = 0.5;
-    const analysis::FrequencyGrid grid{2.0 * M_PI / 48.0, 1, 6};
-    return reduce_response(scene, 0.1, step_records(per_sign, 1.0, 1),
-                           step_records(per_sign, -1.0, 2), 32.0, grid, 10.0, groups);
+    return scene;
+}
+
+const analysis::FrequencyGrid step_grid{2.0 * M_PI / 48.0, 1, 6};
+
+// The stationary side's mean height per group: unequal, so that a replicate's Z_bar shows.
+std::vector<double> stationary_heights(std::size_t groups) {
+    std::vector<double> heights;
+    for (std::size_t g = 0; g < std::max<std::size_t>(groups, 1); ++g)
+        heights.push_back(9.9 + 0.1 * static_cast<double>(g));
+    return heights;
+}
+
+ResponseMeasurement reduce(int per_sign, std::size_t groups) {
+    return reduce_response(step_scene(), 0.1, step_records(per_sign, 1.0, 1),
+                           step_records(per_sign, -1.0, 2), 32.0, step_grid,
+                           stationary_heights(groups), groups);
+}
+
+// Every realization outside group `excluded` of `groups`, in order.
+std::vector<Realization> without_group(const std::vector<Realization>& runs, std::size_t groups,
+                                       std::size_t excluded) {
+    std::vector<Realization> kept;
+    for (std::size_t r = 0; r < runs.size(); ++r)
+        if (r % groups != excluded) kept.push_back(runs[r]);
+    return kept;
 }
 
 TEST(ReduceResponse, TheAveragedErrorHasTheDofsOfBothSignsGroupMeans) {
@@ -56,18 +81,41 @@ TEST(ReduceResponse, TheEstimateIsTheMeanOfBothSignsWithTheirErrorsInQuadrature)
     }
 }
 
-TEST(ReduceResponse, DeleteOneGroupReplicatesOfTheAverageOfBothSigns) {
-    // The estimator is linear in the group means, so the mean of its delete-one-group replicates
-    // is the estimate itself; one sign alone would miss it by half the other's.
-    const ResponseMeasurement m = reduce(12, 4);
-    ASSERT_EQ(m.imag_replicates.size(), 4u);
-    for (std::size_t k = 0; k < m.response.imag_part.size(); ++k) {
-        double mean = 0.0;
-        for (const auto& r : m.imag_replicates) mean += r.at(k) / 4.0;
-        EXPECT_NEAR(mean, m.response.imag_part[k], 1e-12 * std::fabs(m.response.imag_part[k]));
-        EXPECT_NE(m.imag_replicates[0][k], m.response.imag_part[k]);
+TEST(ReduceResponse, EachReplicateIsTheWholeReductionWithoutItsGroup) {
+    // Replicate g must be what the reduction gives from the realizations outside group g of
+    // both signs, with the control variates refitted on them and Z_bar from the other
+    // stationary groups (chi'' is linear in the mean record of equal groups, so ungrouped is
+    // the same). Pairing +dg and -dg groups differently, or keeping the shared Z_bar or
+    // coefficients, misses it.
+    const std::size_t groups = 4;
+    const auto plus = step_records(12, 1.0, 1), minus = step_records(12, -1.0, 2);
+    const auto heights = stationary_heights(groups);
+    const ResponseMeasurement m =
+        reduce_response(step_scene(), 0.1, plus, minus, 32.0, step_grid, heights, groups);
+    ASSERT_EQ(m.imag_replicates.size(), groups);
+    for (std::size_t g = 0; g < groups; ++g) {
+        auto others = heights;
+        others.erase(others.begin() + static_cast<std::ptrdiff_t>(g));
+        const ResponseMeasurement alone =
+            reduce_response(step_scene(), 0.1, without_group(plus, groups, g),
+                            without_group(minus, groups, g), 32.0, step_grid, others);
+        ASSERT_EQ(m.imag_replicates[g].size(), alone.response.imag_part.size());
+        for (std::size_t k = 0; k < alone.response.imag_part.size(); ++k) {
+            EXPECT_NEAR(m.imag_replicates[g][k], alone.response.imag_part[k],
+                        1e-12 * std::fabs(alone.response.imag_part[k]))
+                << "group " << g << ", bin " << k;
+            EXPECT_NE(m.imag_replicates[g][k], m.response.imag_part[k]);
+        }
     }
     EXPECT_TRUE(reduce(12, 0).imag_replicates.empty());
+}
+
+TEST(ReduceResponse, GroupedStepsNeedAStationaryHeightPerGroup) {
+    const auto plus = step_records(12, 1.0, 1), minus = step_records(12, -1.0, 2);
+    EXPECT_THROW(reduce_response(step_scene(), 0.1, plus, minus, 32.0, step_grid, {10.0}, 4),
+                 std::invalid_argument);
+    EXPECT_THROW(reduce_response(step_scene(), 0.1, plus, minus, 32.0, step_grid, {}, 0),
+                 std::invalid_argument);
 }
 
 } // namespace
