@@ -8,6 +8,7 @@
 #include "realization_file.hpp"
 #include "run_ledger.hpp"
 #include "simulation.hpp"
+#include "statistics.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -558,6 +559,37 @@ double events_left_in(const std::string& out, const ScaleSizes& sizes, const Sce
 
 } // namespace
 
+namespace {
+// Whether the branch states are further apart than the column's memory: the autocorrelation of
+// K and Z at the ladder spacing along the master (its rungs, concatenated: one evenly sampled
+// stationary record), with Bartlett's error. Empty until every rung is there.
+std::string branch_spacing_line(const std::string& out, const std::string& scene,
+                                const ScaleSizes& sizes) {
+    std::vector<double> kinetic, height;
+    for (int group = 1; group < sizes.groups; ++group) {
+        const auto rung = read_realization(realization_path(out, scene, "rung", group));
+        if (!rung) return "";
+        for (const SystemSample& s : rung->samples) {
+            kinetic.push_back(s.K);
+            height.push_back(s.Z);
+        }
+    }
+    const auto lag = static_cast<std::size_t>(sizes.ladder_spacing * sizes.samples_per_time_scale);
+    if (lag == 0 || kinetic.size() <= lag) return "";
+    const auto rho_k = analysis::autocorrelation(kinetic, lag);
+    const auto rho_z = analysis::autocorrelation(height, lag);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "branch states of %s, %g c/g apart: autocorrelation there K %.3f +- %.3f, Z "
+                  "%.3f +- %.3f (the master's %d rungs, %g c/g; Bartlett errors)\n",
+                  scene.c_str(), sizes.ladder_spacing, rho_k[lag],
+                  analysis::bartlett_error(rho_k, lag, kinetic.size()), rho_z[lag],
+                  analysis::bartlett_error(rho_z, lag, height.size()), sizes.groups - 1,
+                  static_cast<double>(kinetic.size()) / sizes.samples_per_time_scale);
+    return line;
+}
+} // namespace
+
 std::string campaign_status(const CampaignOptions& options, double events_per_second,
                             const std::string& rate_source) {
     const ScaleSizes sizes = sizes_for(options.scale);
@@ -619,6 +651,8 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
             text << line;
         }
     }
+    for (const SceneNeeds& scene : needs)
+        text << branch_spacing_line(options.out, scene.name, sizes);
     return text.str();
 }
 

@@ -98,7 +98,9 @@ struct CampaignTotals {
 
 // What is done and what is left of the campaign, a line per scene and a total (realizations
 // present of each kind, the master, kept Fig. 11 results; the expected events left, in hours at
-// `events_per_second`, whose origin `rate_source` names). Reads the folder, runs nothing.
+// `events_per_second`, whose origin `rate_source` names), and for each scene whose master is
+// laid out the autocorrelation of K and Z at the branch spacing along it (are the branch states
+// independent?). Reads the folder, runs nothing.
 std::string campaign_status(const CampaignOptions& options, double events_per_second,
                             const std::string& rate_source);
 

@@ -61,6 +61,34 @@ std::vector<double> covariance_of_mean(const std::vector<std::vector<double>>& s
     return c;
 }
 
+std::vector<double> autocorrelation(std::span<const double> series, std::size_t max_lag) {
+    const std::size_t n = series.size();
+    if (max_lag >= n)
+        throw std::invalid_argument("autocorrelation: max_lag (" + std::to_string(max_lag) +
+                                    ") must be below the series length (" + std::to_string(n) +
+                                    ")");
+    double mean = 0.0;
+    for (const double x : series) mean += x / static_cast<double>(n);
+    std::vector<double> centred(n);
+    for (std::size_t i = 0; i < n; ++i) centred[i] = series[i] - mean;
+    std::vector<double> rho(max_lag + 1, 0.0);
+    for (std::size_t k = 0; k <= max_lag; ++k)
+        for (std::size_t i = 0; i + k < n; ++i) rho[k] += centred[i] * centred[i + k];
+    if (!(rho[0] > 0.0)) throw std::invalid_argument("autocorrelation: a constant series");
+    for (std::size_t k = max_lag + 1; k-- > 0;) rho[k] /= rho[0];
+    return rho;
+}
+
+double bartlett_error(std::span<const double> rho, std::size_t lag, std::size_t samples) {
+    if (lag == 0 || rho.size() < lag || samples == 0)
+        throw std::invalid_argument("bartlett_error: needs rho up to lag - 1 (lag " +
+                                    std::to_string(lag) + ", " + std::to_string(rho.size()) +
+                                    " values) and samples");
+    double sum = 1.0;
+    for (std::size_t k = 1; k < lag; ++k) sum += 2.0 * rho[k] * rho[k];
+    return std::sqrt(sum / static_cast<double>(samples));
+}
+
 JointTest hotelling_jackknife(std::span<const double> estimate,
                               const std::vector<std::vector<double>>& replicates) {
     const std::size_t k = estimate.size(), groups = replicates.size();

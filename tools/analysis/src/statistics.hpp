@@ -29,6 +29,18 @@ double jackknife_variance(std::span<const double> replicates);
 // / R. samples[r] is the r-th realization's vector (all of length d, R ≥ 2).
 std::vector<double> covariance_of_mean(const std::vector<std::vector<double>>& samples);
 
+// The normalized autocorrelation rho(k) = C(k) / C(0), k = 0 .. max_lag, of one stationary
+// series about its mean, C(k) = Σ_i (x_i − x̄)(x_{i+k} − x̄) / n (the biased estimator, whose
+// rho is positive semidefinite). Needs max_lag < n and a series that is not constant
+// (std::invalid_argument otherwise).
+std::vector<double> autocorrelation(std::span<const double> series, std::size_t max_lag);
+
+// Bartlett's standard error of rho(lag) estimated from n samples, if the true rho vanishes
+// from lag on: √((1 + 2 Σ_{k=1}^{lag−1} rho(k)²) / n), with rho from autocorrelation()
+// (its size must exceed lag − 1; std::invalid_argument otherwise). A |rho(lag)| within a few
+// of these says the series has forgotten itself after lag samples.
+double bartlett_error(std::span<const double> rho, std::size_t lag, std::size_t samples);
+
 // Hotelling's test that k correlated estimates are all zero, with their covariance from G
 // delete-one-group jackknife replicates (each a k-vector computed without one group):
 //   T² = d^T C⁻¹ d,  C = (G − 1)/G · Σ_g (d_g − d̄)(d_g − d̄)^T,

@@ -216,5 +216,65 @@ TEST(ComparisonHelpers, CanFail) {
     EXPECT_NE(std::string(r.message()).find("tolerance"), std::string::npos);
 }
 
+TEST(Autocorrelation, ByHandOnFourPoints) {
+    // Centred {-1.5, -0.5, 0.5, 1.5}: C(0) = 5, C(1) = 1.25, C(2) = -1.5 (sums over n - k pairs,
+    // all divided by n).
+    const std::vector<double> series{1.0, 2.0, 3.0, 4.0};
+    const auto rho = autocorrelation(series, 2);
+    ASSERT_EQ(rho.size(), 3u);
+    EXPECT_EQ(rho[0], 1.0);
+    EXPECT_TRUE(within(rho[1], 0.25, 1e-15, "rho(1)"));
+    EXPECT_TRUE(within(rho[2], -0.3, 1e-15, "rho(2)"));
+    // Bartlett at lag 2: sqrt((1 + 2 * 0.25^2) / 4).
+    EXPECT_TRUE(within(bartlett_error(rho, 2, 4), std::sqrt(1.125 / 4.0), 1e-15, "error"));
+    EXPECT_THROW(autocorrelation(series, 4), std::invalid_argument);
+    EXPECT_THROW(autocorrelation(std::vector<double>(5, 2.0), 1), std::invalid_argument);
+    EXPECT_THROW(bartlett_error(rho, 0, 4), std::invalid_argument);
+    EXPECT_THROW(bartlett_error(rho, 4, 4), std::invalid_argument);
+}
+
+std::vector<double> autoregressive(double coefficient, std::size_t n, std::uint64_t seed) {
+    std::mt19937_64 random(seed);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    std::vector<double> x(n);
+    x[0] = noise(random) / std::sqrt(1.0 - coefficient * coefficient);
+    for (std::size_t i = 1; i < n; ++i) x[i] = coefficient * x[i - 1] + noise(random);
+    return x;
+}
+
+TEST(Autocorrelation, AnAutoregressiveSeriesDecaysAsItsCoefficientToTheLag) {
+    // AR(1): rho(k) = a^k, with Bartlett's variance
+    // ((1 + a^2)(1 - a^2k) / (1 - a^2) - 2 k a^2k) / n.
+    const double a = 0.6;
+    const std::size_t n = 200000;
+    const auto rho = autocorrelation(autoregressive(a, n, 11), 40);
+    for (std::size_t k = 1; k <= 4; ++k) {
+        const double a2k = std::pow(a, 2.0 * static_cast<double>(k));
+        const double variance =
+            ((1 + a * a) * (1 - a2k) / (1 - a * a) - 2.0 * static_cast<double>(k) * a2k) /
+            static_cast<double>(n);
+        EXPECT_TRUE(test::z_within(rho[k], std::pow(a, static_cast<double>(k)), std::sqrt(variance),
+                                   test::kZThreshold, "rho(k)"));
+    }
+    // Where a^k is gone (a^40 ~ 1e-9) Bartlett's error of the vanishing tail holds.
+    EXPECT_TRUE(
+        test::z_within(rho[40], 0.0, bartlett_error(rho, 40, n), test::kZThreshold, "rho(40)"));
+}
+
+TEST(Autocorrelation, BartlettErrorsCoverWhiteNoiseAtTheNominalRate) {
+    // 400 lags of white noise: |rho| / error > 1.96 for 5% of them, 20 +- 4.4 (the estimates
+    // at different lags are nearly independent); and the check has power: an AR(1) series of
+    // coefficient 0.05 fails it at lag 1.
+    const std::size_t n = 100000;
+    const auto rho = autocorrelation(autoregressive(0.0, n, 12), 400);
+    int outside = 0;
+    for (std::size_t k = 1; k <= 400; ++k)
+        outside += std::fabs(rho[k]) > 1.96 * bartlett_error(rho, k, n) ? 1 : 0;
+    EXPECT_TRUE(test::z_within(outside, 20.0, std::sqrt(400 * 0.05 * 0.95), test::kZThreshold,
+                               "lags outside 1.96 errors"));
+    const auto correlated = autocorrelation(autoregressive(0.05, n, 13), 1);
+    EXPECT_GT(std::fabs(correlated[1]) / bartlett_error(correlated, 1, n), test::kZThreshold);
+}
+
 } // namespace
 } // namespace gfdr::analysis

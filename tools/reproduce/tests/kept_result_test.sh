@@ -77,7 +77,8 @@ before=$(files "$work/one_less")
 status "$work/one_less" > "$work/status.txt"
 [ "$(files "$work/one_less")" = "$before" ] || { echo "--status wrote into the campaign folder" >&2; exit 1; }
 grep -q "^$rerun: master done, stationary 12/12, plus 11/12, minus 12/12; left" "$work/status.txt" &&
-  grep -q "^left: 1 tasks" "$work/status.txt" ||
+  grep -q "^left: 1 tasks" "$work/status.txt" &&
+  grep -Eq "^branch states of $rerun, [0-9.]+ c/g apart: autocorrelation there K -?[0-9.]+ \+- [0-9.]+, Z -?[0-9.]+ \+- [0-9.]+ " "$work/status.txt" ||
   { echo "--status with one realization removed:" >&2; cat "$work/status.txt" >&2; exit 1; }
 # The measured rate: runs/' events per thread second (the full run used 2 threads) on the one
 # thread of this --status, and the events left at that rate.
