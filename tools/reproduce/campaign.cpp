@@ -23,6 +23,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 
 namespace gfdr::reproduce {
 namespace {
@@ -562,22 +563,32 @@ double events_left_in(const std::string& out, const ScaleSizes& sizes, const Sce
 namespace {
 // Whether the branch states are further apart than the column's memory: the autocorrelation of
 // K and Z at the ladder spacing along the master (its rungs, concatenated: one evenly sampled
-// stationary record), with Bartlett's error. Empty until every rung is there.
+// stationary record), with Bartlett's error. Empty until every rung is there and readable (a
+// damaged rung is the master's to rerun, as the scene's line says; not a reason to stop).
 std::string branch_spacing_line(const std::string& out, const std::string& scene,
                                 const ScaleSizes& sizes) {
     std::vector<double> kinetic, height;
-    for (int group = 1; group < sizes.groups; ++group) {
-        const auto rung = read_realization(realization_path(out, scene, "rung", group));
-        if (!rung) return "";
-        for (const SystemSample& s : rung->samples) {
-            kinetic.push_back(s.K);
-            height.push_back(s.Z);
+    try {
+        for (int group = 1; group < sizes.groups; ++group) {
+            const auto rung = read_realization(realization_path(out, scene, "rung", group));
+            if (!rung) return "";
+            for (const SystemSample& s : rung->samples) {
+                kinetic.push_back(s.K);
+                height.push_back(s.Z);
+            }
         }
+    } catch (const ConfigError&) {
+        return "";
     }
     const auto lag = static_cast<std::size_t>(sizes.ladder_spacing * sizes.samples_per_time_scale);
     if (lag == 0 || kinetic.size() <= lag) return "";
-    const auto rho_k = analysis::autocorrelation(kinetic, lag);
-    const auto rho_z = analysis::autocorrelation(height, lag);
+    std::vector<double> rho_k, rho_z;
+    try {
+        rho_k = analysis::autocorrelation(kinetic, lag);
+        rho_z = analysis::autocorrelation(height, lag);
+    } catch (const std::invalid_argument&) { // a constant record: nothing to measure
+        return "";
+    }
     char line[256];
     std::snprintf(line, sizeof line,
                   "branch states of %s, %g c/g apart: autocorrelation there K %.3f +- %.3f, Z "
