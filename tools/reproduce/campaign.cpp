@@ -558,9 +558,6 @@ double events_left_in(const std::string& out, const ScaleSizes& sizes, const Sce
     return events;
 }
 
-} // namespace
-
-namespace {
 // Whether the branch states are further apart than the column's memory: the autocorrelation of
 // K and Z at the ladder spacing along the master (its rungs, concatenated: one evenly sampled
 // stationary record), with Bartlett's error. Empty until every rung is there and readable (a

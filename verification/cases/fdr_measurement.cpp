@@ -204,7 +204,7 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
         }
         // Control variates and the taper act on each realization (both are linear in its
         // record given the fitted coefficients), the estimators on the group means.
-        const auto uncorrected = heights;
+        const auto uncorrected = replicated ? heights : std::vector<std::vector<double>>{};
         remove_initial_fluctuation(heights, velocity0, stationary_height(stationary_heights.size()),
                                    groups, groups);
         analysis::StepResponseOptions response_options;
