@@ -111,6 +111,21 @@ void write_checkpoint(const std::string& path, const Scene& scene, const Engine&
     write_file_atomically(path, serialize_checkpoint(checkpoint));
 }
 
+// Whether branch state `state` of the scene's master and what came with it (the check for state
+// 0, the rung otherwise) are there and read back: a damaged file (its checksum fails) counts as
+// missing, so the master lays it out again from the state before it, with the same bytes.
+bool branch_state_readable(const std::string& out, const std::string& scene, int state) {
+    try {
+        if (!std::filesystem::exists(state_path(out, scene, state))) return false;
+        read_checkpoint(state_path(out, scene, state));
+        return state == 0
+                   ? std::filesystem::exists(check_path(out, scene))
+                   : read_realization(realization_path(out, scene, "rung", state)).has_value();
+    } catch (const ConfigError&) {
+        return false;
+    }
+}
+
 // Equilibrate and check stationarity (check.json, state_0), then lay out the branch states
 // rung by rung (rung_j.bin, state_j): each rung restarts from the state file before it, so a
 // killed task resumes at its last whole rung with the same bytes. Writes base.json last.
@@ -123,8 +138,7 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
     master.realization = master_realization;
     // Without its first branch state (a folder rebuilt from kept files) the check is run again:
     // it gives the same bytes.
-    if (!std::filesystem::exists(check_path(options.out, needs.name)) ||
-        !std::filesystem::exists(state_path(options.out, needs.name, 0))) {
+    if (!branch_state_readable(options.out, needs.name, 0)) {
         Engine engine(master);
         double time_scale = guessed_time_scale(master);
         engine.advance_to(sizes.equilibration * time_scale);
@@ -168,9 +182,7 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
     const auto rungs_start = Clock::now();
     double rung_events = 0.0; // of the rungs run here (for the rate)
     for (int group = 1; group < sizes.groups; ++group) {
-        if (std::filesystem::exists(state_path(options.out, needs.name, group)) &&
-            std::filesystem::exists(realization_path(options.out, needs.name, "rung", group)))
-            continue;
+        if (branch_state_readable(options.out, needs.name, group)) continue;
         Engine engine(master,
                       read_checkpoint(state_path(options.out, needs.name, group - 1)).state);
         const auto rung = record_rung(engine, sizes.ladder_spacing * time_scale,
@@ -212,11 +224,7 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
 // resumes after the last).
 int branch_states_laid_out(const std::string& out, const std::string& scene, int groups) {
     int states = 0;
-    // State 0 counts with its check (run_base_task runs the check again without check.json).
-    while (states < groups && std::filesystem::exists(state_path(out, scene, states)) &&
-           std::filesystem::exists(states == 0 ? check_path(out, scene)
-                                               : realization_path(out, scene, "rung", states)))
-        ++states;
+    while (states < groups && branch_state_readable(out, scene, states)) ++states;
     return states;
 }
 

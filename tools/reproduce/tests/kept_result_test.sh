@@ -96,13 +96,22 @@ expected = events / thread_seconds
 if abs(rate / expected - 1) > 5e-3 or abs(hours / (left / rate / 3600) - 1) > 1e-2:
     sys.exit(f"measured rate {rate} (expected {expected}), {hours} h for {left} events")
 PY
-# A damaged rung leaves out that scene's branch-spacing line, not the rest of the listing.
+# A damaged rung counts as missing: the master is to run again from the branch state before it
+# (and the scene's branch-spacing line is left out, not the rest of the listing); the run lays
+# it out again with the same bytes.
 cp -r "$work/one_less" "$work/damaged_rung"
 printf 'garbage' > "$work/damaged_rung/scenes/$rerun/rung_1.bin"
 status "$work/damaged_rung" > "$work/status_damaged.txt" &&
-  grep -q "^left: " "$work/status_damaged.txt" &&
+  grep -q "^$rerun: master to run (branch states 1/6), " "$work/status_damaged.txt" &&
+  grep -q "^left: 2 tasks" "$work/status_damaged.txt" &&
   ! grep -q "^branch states of $rerun," "$work/status_damaged.txt" ||
   { echo "--status with a damaged rung:" >&2; cat "$work/status_damaged.txt" >&2; exit 1; }
+"$reproduce" "${args[@]}" --out "$work/damaged_rung"
+for f in rung_1.bin plus_3.bin base.json; do
+  cmp "$work/full/scenes/$rerun/$f" "$work/damaged_rung/scenes/$rerun/$f"
+done
+cmp "$work/full/figures/claims.json" "$work/damaged_rung/figures/claims.json"
+echo "a damaged rung: listed as the master's to run, laid out again with the same bytes"
 status_exit=0
 "$reproduce" --scale tiny --status --out "$work/none" 2>/dev/null || status_exit=$?
 [ "$status_exit" = 2 ] && [ ! -e "$work/none" ] || { echo "--status without a campaign: exit $status_exit" >&2; exit 1; }
