@@ -243,9 +243,11 @@ double cell_size_for(const Scene& scene) {
     if (scene.cell_size > 0.0) return scene.cell_size;
     // Inelastic scenes get 1: they cool and pack below their elastic estimate (the paper's
     // r = 0.99 column: mean area fraction 0.34, fastest with cells of 1 sigma).
-    const bool dilute =
-        scene.restitution == 1.0 && expected_area_fraction(scene) < automatic_cell_threshold;
-    return dilute && scene.width >= 4.0 * 1.5 ? 1.5 : 1.0;
+    if (scene.restitution < 1.0) return 1.0;
+    const double area_fraction = expected_area_fraction(scene);
+    if (area_fraction < automatic_coarse_cell_threshold && scene.width >= 4.0 * 2.0) return 2.0;
+    if (area_fraction < automatic_cell_threshold && scene.width >= 4.0 * 1.5) return 1.5;
+    return 1.0;
 }
 
 Scene parse_scene(const std::string& toml_text, const std::string& source,

@@ -82,8 +82,10 @@ double initial_band_top(const Scene& scene);
 double expected_area_fraction(const Scene& scene);
 
 // The cell edge the engine uses: numerics.cell_size, or when it is 0 the measured fastest
-// (benchmarks/README.md): 1.5 sigma where the gas is dilute (an elastic scene whose expected
-// area fraction is below automatic_cell_threshold, and at least 6 sigma wide), else 1 sigma.
+// (benchmarks/README.md) for an elastic scene by its expected area fraction: 2 sigma below
+// automatic_coarse_cell_threshold, 1.5 sigma below automatic_cell_threshold (each only where
+// 4 such cells fit across), else 1 sigma; always 1 sigma for an inelastic scene.
+inline constexpr double automatic_coarse_cell_threshold = 0.06;
 inline constexpr double automatic_cell_threshold = 0.1;
 double cell_size_for(const Scene& scene);
 

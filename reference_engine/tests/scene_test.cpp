@@ -89,11 +89,15 @@ TEST(Scene, AutomaticCellSize) {
     const Scene dilute_box = parse(box, {{"system.top_wall_height", "785.3981633974483"}});
     EXPECT_EQ(dilute_box.cell_size, 0.0);
     EXPECT_NEAR(expected_area_fraction(dilute_box), 0.05, 1e-12);
-    EXPECT_EQ(cell_size_for(dilute_box), 1.5);
+    EXPECT_EQ(cell_size_for(dilute_box), 2.0);
+    // Area fraction 0.08: between the two thresholds.
+    const Scene between = parse(box, {{"system.top_wall_height", "490.8738521234052"}});
+    EXPECT_NEAR(expected_area_fraction(between), 0.08, 1e-12);
+    EXPECT_EQ(cell_size_for(between), 1.5);
     EXPECT_EQ(cell_size_for(parse(box, {{"system.top_wall_height", "78.53981633974483"}})), 1.0);
     EXPECT_EQ(cell_size_for(parse(box, {{"system.top_wall_height", "785.3981633974483"},
-                                        {"numerics.cell_size", "2.0"}})),
-              2.0);
+                                        {"numerics.cell_size", "1.0"}})),
+              1.0);
 
     // The paper's r = 1 column: measured mean area fraction 0.142 (benchmarks/README.md),
     // fastest with cells of 1 sigma.
@@ -101,14 +105,17 @@ TEST(Scene, AutomaticCellSize) {
                                "[run]\nduration = 1.0\n";
     EXPECT_NEAR(expected_area_fraction(parse(column)), 0.142, 0.01);
     EXPECT_EQ(cell_size_for(parse(column)), 1.0);
-    EXPECT_EQ(cell_size_for(parse(column, {{"system.gravity", "0.001"}})), 1.5);
+    EXPECT_EQ(cell_size_for(parse(column, {{"system.gravity", "0.001"}})), 2.0);
     EXPECT_EQ(
         cell_size_for(parse(column, {{"system.gravity", "0.001"}, {"system.restitution", "0.99"}})),
         1.0);
-    // Dilute, but 4 cells of 1.5 do not fit across.
+    // Dilute, but 4 cells of 1.5 do not fit across; 4 of 1.5 but not of 2.
     const Scene narrow = parse(column, {{"system.width", "5.0"}, {"system.particles", "50"}});
-    EXPECT_LT(expected_area_fraction(narrow), automatic_cell_threshold);
+    EXPECT_LT(expected_area_fraction(narrow), automatic_coarse_cell_threshold);
     EXPECT_EQ(cell_size_for(narrow), 1.0);
+    const Scene less_narrow = parse(column, {{"system.width", "7.0"}, {"system.particles", "70"}});
+    EXPECT_LT(expected_area_fraction(less_narrow), automatic_coarse_cell_threshold);
+    EXPECT_EQ(cell_size_for(less_narrow), 1.5);
 
     // scene_to_toml keeps "automatic" (0), not the size it resolves to.
     const Scene back = parse(scene_to_toml(parse(column)));
