@@ -239,14 +239,20 @@ double expected_area_fraction(const Scene& scene) {
     return scene.gravity > 0.0 ? std::max(box, column_mean_area_fraction(scene)) : box;
 }
 
+// Cells across the width the cell list needs: with 4 or more, every disk of a 3x3 block is
+// within half the width, so the nearest periodic image is the one that can touch.
+constexpr double min_cells_across = 4.0;
+
 double cell_size_for(const Scene& scene) {
     if (scene.cell_size > 0.0) return scene.cell_size;
     // Inelastic scenes get 1: they cool and pack below their elastic estimate (the paper's
     // r = 0.99 column: mean area fraction 0.34, fastest with cells of 1 sigma).
     if (scene.restitution < 1.0) return 1.0;
     const double area_fraction = expected_area_fraction(scene);
-    if (area_fraction < automatic_coarse_cell_threshold && scene.width >= 4.0 * 2.0) return 2.0;
-    if (area_fraction < automatic_cell_threshold && scene.width >= 4.0 * 1.5) return 1.5;
+    if (area_fraction < automatic_coarse_cell_threshold && scene.width >= min_cells_across * 2.0)
+        return 2.0;
+    if (area_fraction < automatic_cell_threshold && scene.width >= min_cells_across * 1.5)
+        return 1.5;
     return 1.0;
 }
 
@@ -341,11 +347,11 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
                   "g = 0 needs a top wall (system.top_wall_height), "
                   "or the disks fly away: valid range (0, 1e3]");
     const double cell_size = cell_size_for(scene); // the automatic size always fits
-    if (scene.width < 4.0 * cell_size)
+    if (scene.width < min_cells_across * cell_size)
         read.fail(
             "system.width", format_number(scene.width),
             "the cell list needs at least 4 cells across: valid range [4 * numerics.cell_size = " +
-                format_number(4.0 * cell_size) + ", 1e7]");
+                format_number(min_cells_across * cell_size) + ", 1e7]");
     if (scene.duration / scene.sample_interval > 1e8)
         read.fail("run.sample_interval", format_number(scene.sample_interval),
                   "at most 1e8 samples per run: valid range [run.duration / 1e8 = " +
