@@ -114,7 +114,7 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
         out.put_vector(*array);
     out.put_vector(s.cell);
     // Field by field: the struct's padding bytes are indeterminate.
-    for (const auto* events : {&s.event, &s.candidate})
+    for (const auto* events : {&s.event, &s.candidate, &s.runner_up})
         for (const Event& e : *events) {
             out.put(e.time);
             out.put(e.partner_counter);
@@ -150,10 +150,10 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
         throw ConfigError(source + ": not a granular-fdr checkpoint (bad magic or too short)");
     std::uint32_t version;
     std::memcpy(&version, bytes.data() + sizeof(magic), sizeof(version));
-    if (version != checkpoint_format_version)
+    if (version < oldest_readable_checkpoint_version || version > checkpoint_format_version)
         throw ConfigError(source + ": checkpoint format version " + std::to_string(version) +
-                          ": valid range [" + std::to_string(checkpoint_format_version) + ", " +
-                          std::to_string(checkpoint_format_version) + "]");
+                          ": valid range [" + std::to_string(oldest_readable_checkpoint_version) +
+                          ", " + std::to_string(checkpoint_format_version) + "]");
     const std::size_t body = bytes.size() - sizeof(std::uint64_t);
     std::uint64_t stored;
     std::memcpy(&stored, bytes.data() + body, sizeof(stored));
@@ -173,7 +173,9 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
     for (auto* array : {&s.counter, &s.wall_draws, &s.rapid_collisions})
         *array = in.get_vector<std::uint64_t>(n);
     s.cell = in.get_vector<std::uint32_t>(n);
-    for (auto* events : {&s.event, &s.candidate}) {
+    std::vector<std::vector<Event>*> event_arrays{&s.event, &s.candidate};
+    if (version >= 4) event_arrays.push_back(&s.runner_up);
+    for (auto* events : event_arrays) {
         events->resize(n);
         for (Event& e : *events) {
             e.time = in.get<double>();
@@ -184,6 +186,11 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
                 in.corrupt("event record");
             e.kind = static_cast<EventKind>(kind);
         }
+    }
+    if (version < 4) { // no runner-up: the candidate's time bounds every other pair
+        s.runner_up.resize(n);
+        for (std::uint32_t i = 0; i < n; ++i)
+            s.runner_up[i] = {s.candidate[i].time, 0, i, EventKind::none};
     }
     for (const std::uint32_t c : s.cell)
         if (c == 0xffffffffu) in.corrupt("cell index");

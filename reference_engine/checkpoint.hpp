@@ -11,7 +11,10 @@
 
 namespace gfdr {
 
-inline constexpr std::uint32_t checkpoint_format_version = 3;
+// Version 4 adds each disk's runner-up pair; version 3 files are read with a lower bound in
+// its place (the same trajectory; a few more full searches).
+inline constexpr std::uint32_t checkpoint_format_version = 4;
+inline constexpr std::uint32_t oldest_readable_checkpoint_version = 3;
 
 struct Checkpoint {
     std::string scene_toml;

@@ -83,6 +83,7 @@ Engine::Engine(const Scene& scene, EngineState state, EngineOptions options)
     cell_ = std::move(state.cell);
     event_ = std::move(state.event);
     candidate_ = std::move(state.candidate);
+    runner_up_ = std::move(state.runner_up);
     now_ = state.now;
     time_offset_ = state.time_offset;
     gravity_ = state.gravity;
@@ -94,10 +95,11 @@ Engine::Engine(const Scene& scene, EngineState state, EngineOptions options)
     if (step_time_) *step_time_ -= time_offset_;
     const std::size_t cells = static_cast<std::size_t>(grid_.columns()) * grid_.rows();
     if (last_collision_.size() != n || wall_draws_.size() != n || rapid_collisions_.size() != n ||
-        cell_.size() != n || event_.size() != n || candidate_.size() != n)
+        cell_.size() != n || event_.size() != n || candidate_.size() != n || runner_up_.size() != n)
         throw ConfigError(scene.source + ": corrupt state (array sizes)");
     for (std::size_t i = 0; i < n; ++i)
-        if (cell_[i] >= cells || event_[i].partner >= n || candidate_[i].partner >= n)
+        if (cell_[i] >= cells || event_[i].partner >= n || candidate_[i].partner >= n ||
+            runner_up_[i].partner >= n)
             throw ConfigError(scene.source +
                               ": the state's cell grid or events do not fit this scene "
                               "(changed width, cell size, grid height or gravity?)");
@@ -114,6 +116,7 @@ void Engine::place(const std::vector<double>& x, const std::vector<double>& z,
     rapid_collisions_.assign(n, 0);
     event_.assign(n, Event{});
     candidate_.assign(n, Event{});
+    runner_up_.assign(n, Event{});
     cell_.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
         disk_[i].x -= width_ * std::floor(disk_[i].x / width_);
@@ -246,7 +249,7 @@ void Engine::process(std::uint32_t i) {
     case EventKind::pair:
         if (disk_[event.partner].counter != event.partner_counter) {
             ++counts_.invalidated;
-            predict(i);
+            predict(i, EventKind::pair);
             return;
         }
         collide(i, event.partner);
@@ -384,11 +387,15 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
 // prediction is made (cell crossing, invalidation, horizon), only on the two trajectories.
 // A root that roundoff places before now is clamped to now (collide now).
 //
-// After a cell crossing only the strip of cells that just became adjacent is searched, and the
-// best pair found before (candidate_) is kept if its partner is unchanged: partners whose
-// velocity changed have re-predicted themselves, checking this disk. If the candidate's
-// partner changed, the search is full again (the second-best partner was not remembered).
-void Engine::predict(std::uint32_t i, EventKind crossed) {
+// A full search (reason none: this disk's velocity changed, or a bound was reached) checks
+// every neighbour and keeps the two earliest pairs (candidate_, runner_up_). Otherwise
+// (reason: a cell crossing, or the pair event was invalidated) only the strip of cells that
+// just became adjacent is searched, if any, and the pairs found before are reused: a partner
+// whose velocity changed since re-predicted itself then, checking this disk, so that pair is
+// held by the partner; the pairs left are with unchanged partners, whose times are the ones
+// found before. Past a stale pair only a lower bound on the next one is known: an event of
+// kind none at that time, which makes a full search when it is reached.
+void Engine::predict(std::uint32_t i, EventKind reason) {
     Event other{never, 0, i, EventKind::none}; // walls, cell exits, horizon
     auto consider = [&](double t, EventKind kind) {
         if (t < other.time) other = {t, 0, i, kind};
@@ -402,7 +409,18 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
         consider(std::max(now_, ti + rise_time(top_contact_height_ - zi, vzi, gravity_)),
                  EventKind::top_wall);
 
-    Event pair{never, 0, i, EventKind::none};
+    Event pair{never, 0, i, EventKind::none}, runner_up{never, 0, i, EventKind::none};
+    auto offer = [&](const Event& e) { // keeps the two earliest, ties to the lower partner
+        auto earlier = [](const Event& a, const Event& b) {
+            return a.time < b.time || (a.time == b.time && a.partner < b.partner);
+        };
+        if (earlier(e, pair)) {
+            runner_up = pair;
+            pair = e;
+        } else if (earlier(e, runner_up)) {
+            runner_up = e;
+        }
+    };
     const bool free_flight = gravity_ == 0.0;
     auto consider_partner = [&](std::uint32_t j) {
         const double tj = disk_[j].time;
@@ -427,8 +445,7 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
         const double tau = pair_contact_time(dx, dz, disk_[j].vx - vxi, dvz, sigma_);
         if (tau == never) return;
         const double t = std::max(now_, reference + tau);
-        if (t < pair.time || (t == pair.time && j < pair.partner))
-            pair = {t, disk_[j].counter, j, EventKind::pair};
+        offer({t, disk_[j].counter, j, EventKind::pair});
     };
 
     if (options_.oracle) {
@@ -467,21 +484,29 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
         const std::uint32_t right = column + 1 == columns ? 0 : column + 1;
         const std::uint32_t row_low = row > 0 ? row - 1 : 0;
         const std::uint32_t row_high = row + 1 < rows ? row + 1 : row;
-        const Event& previous = candidate_[i];
-        const bool keep = crossed != EventKind::none && previous.kind == EventKind::pair &&
-                          disk_[previous.partner].counter == previous.partner_counter;
-        if (keep) {
-            pair = previous;
-            switch (crossed) {
+        if (reason == EventKind::none) {
+            for (const std::uint32_t c : {left, column, right})
+                for (std::uint32_t r = row_low; r <= row_high; ++r) scan(c, r);
+        } else {
+            const Event &best = candidate_[i], &next = runner_up_[i];
+            const Event bound{next.time, 0, i, EventKind::none};
+            if (best.kind == EventKind::pair && !current(best)) {
+                pair = current(next) ? next : bound;
+                runner_up = bound;
+            } else {
+                pair = best;
+                runner_up = current(next) ? next : bound;
+            }
+            switch (reason) {
             case EventKind::cell_x_plus:
             case EventKind::cell_x_minus: {
-                const std::uint32_t c = crossed == EventKind::cell_x_plus ? right : left;
+                const std::uint32_t c = reason == EventKind::cell_x_plus ? right : left;
                 for (std::uint32_t r = row_low; r <= row_high; ++r) scan(c, r);
                 break;
             }
             case EventKind::cell_z_plus:
             case EventKind::cell_z_minus: {
-                const bool up = crossed == EventKind::cell_z_plus;
+                const bool up = reason == EventKind::cell_z_plus;
                 if (up ? row + 1 < rows : row > 0) {
                     const std::uint32_t r = up ? row + 1 : row - 1;
                     scan(left, r);
@@ -490,15 +515,13 @@ void Engine::predict(std::uint32_t i, EventKind crossed) {
                 }
                 break;
             }
-            default:
+            default: // an invalidated pair: no new neighbours
                 break;
             }
-        } else {
-            for (const std::uint32_t c : {left, column, right})
-                for (std::uint32_t r = row_low; r <= row_high; ++r) scan(c, r);
         }
     }
     candidate_[i] = pair;
+    runner_up_[i] = runner_up;
     // Ties between a pair and a wall or cell event go to the latter (fixed order).
     const Event& best = pair.time < other.time ? pair : other;
     assert(best.time >= now_);
@@ -527,6 +550,7 @@ void Engine::reorigin_clock() {
         last_collision_[i] -= shift;
         event_[i].time -= shift;
         candidate_[i].time -= shift;
+        runner_up_[i].time -= shift;
     }
     now_ -= shift;
     last_event_time_ -= shift;
@@ -610,7 +634,7 @@ double Engine::min_gap_neighbours() const {
 std::size_t Engine::memory_bytes() const {
     const std::size_t n = disk_.size();
     const std::size_t per_disk = 6 * sizeof(double) + 3 * sizeof(std::uint64_t) +
-                                 sizeof(std::uint32_t) + 2 * sizeof(Event) +
+                                 sizeof(std::uint32_t) + 3 * sizeof(Event) +
                                  2 * sizeof(std::uint32_t) /* cell links */;
     const std::size_t queue = options_.queue == QueueKind::calendar
                                   ? calendar_queue_.memory_bytes()
@@ -634,6 +658,7 @@ EngineState Engine::state() const {
     s.cell = cell_;
     s.event = event_;
     s.candidate = candidate_;
+    s.runner_up = runner_up_;
     s.now = now_;
     s.time_offset = time_offset_;
     s.gravity = gravity_;

@@ -13,7 +13,7 @@
 namespace gfdr {
 
 enum class EventKind : std::uint8_t {
-    none,
+    none, // no event; at a finite time: a full search is due (a bound was reached)
     pair,
     bottom_wall,
     top_wall,
@@ -73,7 +73,7 @@ struct EngineState {
     std::vector<double> x, z, vx, vz, local_time, last_collision;
     std::vector<std::uint64_t> counter, wall_draws, rapid_collisions;
     std::vector<std::uint32_t> cell;
-    std::vector<Event> event, candidate;
+    std::vector<Event> event, candidate, runner_up;
     double now = 0.0, time_offset = 0.0, gravity = 0.0, last_event_time = 0.0;
     bool gravity_step_done = false;
     std::uint64_t same_time_events = 0;
@@ -141,7 +141,11 @@ class Engine {
 
     void process(std::uint32_t i);
     void advance(std::uint32_t i);
-    void predict(std::uint32_t i, EventKind crossed = EventKind::none);
+    void predict(std::uint32_t i, EventKind reason = EventKind::none);
+    // A pair event whose partner's velocity has not changed since it was predicted.
+    bool current(const Event& e) const {
+        return e.kind == EventKind::pair && disk_[e.partner].counter == e.partner_counter;
+    }
     void collide(std::uint32_t i, std::uint32_t j);
     void bottom_wall_contact(std::uint32_t i);
     void top_wall_contact(std::uint32_t i);
@@ -181,7 +185,8 @@ class Engine {
     std::vector<std::uint64_t> wall_draws_, rapid_collisions_;
     std::vector<std::uint32_t> cell_;
     std::vector<Event> event_;
-    std::vector<Event> candidate_; // best pair found since the last full search
+    std::vector<Event> candidate_; // best pair found since the last full search, or a bound
+    std::vector<Event> runner_up_; // the next best, or a lower bound on it
     CellGrid grid_;
     HeapQueue heap_queue_;
     CalendarQueue calendar_queue_;

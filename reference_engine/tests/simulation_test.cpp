@@ -154,6 +154,61 @@ TEST(Checkpoint, CorruptTruncatedAndForeignFilesAreRejected) {
     }
 }
 
+// A version 3 file has no runner-up pairs: it is read with each candidate's time as a lower
+// bound in their place, and the run continues on the same trajectory (the same samples and
+// collisions bit for bit, only a few more full searches).
+TEST(Checkpoint, Version3IsReadWithLowerBoundsAndContinuesTheSameTrajectory) {
+    const Scene scene = test::scene_from(test::closed_box);
+    Engine engine(scene);
+    engine.advance_to(20.0);
+    Checkpoint checkpoint;
+    checkpoint.scene_toml = scene_to_toml(scene);
+    checkpoint.state = engine.state();
+    const std::string bytes = serialize_checkpoint(checkpoint);
+    // The runner-up block, as serialize_checkpoint writes it, cut out of the file.
+    std::string block;
+    for (const Event& e : checkpoint.state.runner_up) {
+        block.append(reinterpret_cast<const char*>(&e.time), sizeof(e.time));
+        block.append(reinterpret_cast<const char*>(&e.partner_counter), sizeof(e.partner_counter));
+        block.append(reinterpret_cast<const char*>(&e.partner), sizeof(e.partner));
+        block.push_back(static_cast<char>(e.kind));
+    }
+    const std::size_t at = bytes.find(block);
+    ASSERT_NE(at, std::string::npos);
+    std::string version3 = bytes.substr(0, at) + bytes.substr(at + block.size());
+    version3[8] = 3;
+    version3.resize(version3.size() - sizeof(std::uint64_t));
+    const std::uint64_t sum = checkpoint_checksum(version3.data(), version3.size());
+    version3.append(reinterpret_cast<const char*>(&sum), sizeof(sum));
+
+    const EngineState read = deserialize_checkpoint(version3, "v3").state;
+    ASSERT_EQ(read.runner_up.size(), checkpoint.state.runner_up.size());
+    for (std::size_t i = 0; i < read.runner_up.size(); ++i) {
+        EXPECT_EQ(read.runner_up[i].kind, EventKind::none);
+        EXPECT_EQ(read.runner_up[i].time, checkpoint.state.candidate[i].time);
+    }
+    Engine from_version3(scene, read), from_version4(scene, engine.state());
+    std::vector<LoggedEvent> log3, log4;
+    from_version3.log_events_to(&log3);
+    from_version4.log_events_to(&log4);
+    for (double t = 21.0; t <= 60.0; t += 1.0) {
+        from_version3.advance_to(t);
+        from_version4.advance_to(t);
+        const SystemSample a = from_version3.sample(), b = from_version4.sample();
+        ASSERT_EQ(a.Z, b.Z) << "t = " << t;
+        ASSERT_EQ(a.K, b.K) << "t = " << t;
+        ASSERT_EQ(a.Kx, b.Kx) << "t = " << t;
+    }
+    ASSERT_EQ(log3.size(), log4.size());
+    for (std::size_t k = 0; k < log3.size(); ++k) {
+        ASSERT_EQ(log3[k].first, log4[k].first) << "collision " << k;
+        ASSERT_EQ(log3[k].second, log4[k].second) << "collision " << k;
+        ASSERT_EQ(log3[k].time, log4[k].time) << "collision " << k;
+    }
+    EXPECT_GT(log4.size(), static_cast<std::size_t>(10 * scene.particles));
+    // Power (checked by hand): bounds at +infinity instead miss pairs and fail the samples.
+}
+
 TEST(Output, FilesCarryProvenance) {
     const fs::path dir = run_to(gravity_step_scene(), "provenance");
     const std::string summary = read_file(dir / "summary.json");
