@@ -1,6 +1,6 @@
 // golden-diff NEW OLD [--mode statistical|tolerance|exact] [--abs A] [--rel R]
 //             [--tolerance COLUMN=ABS,REL]... [--skip COLUMN]... [--partner COLUMN=ERROR]...
-//             [--z-false-rate P] [--error-blocks R] [--edge-nan]
+//             [--z-false-rate P] [--error-blocks R] [--kurtosis PREFIX=K]... [--edge-nan]
 // Compares every .tsv table of the folder (or file) OLD with the same table in NEW, row by row
 // and column by column, and names each difference. Modes:
 //  exact        the cells must be the same text (bit-identical runs within one build);
@@ -10,6 +10,10 @@
 //               false-failure rate over all such cells (Bonferroni); with --error-blocks R the
 //               partner X_error itself is compared as an estimate of a standard error from R
 //               independent blocks (relative sampling error 1/sqrt(2(R-1)), on log(e_new/e_old));
+//               --kurtosis PREFIX=K: the block values behind error columns whose name starts
+//               with PREFIX have kurtosis K (3 is Gaussian, the default; a spectrum averaged
+//               over M segments per block is Gamma-distributed, K = 3 + 6/M): the log of their
+//               error estimate then spreads by sqrt((K-1)/(4(R-1))) instead of 1/sqrt(2(R-1));
 //               without it, and for every other column, as tolerance. So a run whose trajectory
 //               differs (another compiler, CPU or seed) passes where its statistics agree.
 //               In a checks table (columns power and passed) a power row, the check that a
@@ -98,7 +102,7 @@ int main(int argc, char** argv) {
     double abs_tolerance = 0.0, rel_tolerance = 1e-9, false_rate = 1e-3;
     int error_blocks = 0;
     bool edge_nan = false;
-    std::vector<std::string> tolerances, skips, partners;
+    std::vector<std::string> tolerances, skips, partners, kurtoses;
     app.add_option("new", new_path, "new output folder or .tsv")->required();
     app.add_option("old", old_path, "golden folder or .tsv")->required();
     app.add_option("--mode", mode, "statistical (default), tolerance or exact")
@@ -116,6 +120,9 @@ int main(int argc, char** argv) {
                    "statistical mode: the errors come from at least R independent blocks "
                    "(compare X_error columns statistically; 0: by tolerance)")
         ->check(CLI::Range(0, 1 << 30));
+    app.add_option("--kurtosis", kurtoses,
+                   "PREFIX=K: error columns starting with PREFIX come from block values of "
+                   "kurtosis K (default 3, Gaussian)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& help) {
@@ -144,6 +151,27 @@ int main(int argc, char** argv) {
         }
         partner_override[p.substr(0, eq)] = p.substr(eq + 1);
     }
+    std::vector<std::pair<std::string, double>> kurtosis_by_prefix;
+    for (const auto& k : kurtoses) {
+        const auto eq = k.find('=');
+        double value = 0.0;
+        try {
+            if (eq != std::string::npos && eq > 0) value = std::stod(k.substr(eq + 1));
+        } catch (const std::exception&) {
+        }
+        if (!(value >= 1.0)) {
+            std::fprintf(stderr,
+                         "golden-diff: --kurtosis %s: expected PREFIX=K with K in [1, inf)\n",
+                         k.c_str());
+            return 2;
+        }
+        kurtosis_by_prefix.push_back({k.substr(0, eq), value});
+    }
+    auto kurtosis_of = [&](const std::string& error_column) {
+        for (const auto& [prefix, value] : kurtosis_by_prefix)
+            if (error_column.compare(0, prefix.size(), prefix) == 0) return value;
+        return 3.0;
+    };
     const std::set<std::string> skipped(skips.begin(), skips.end());
     std::vector<std::pair<fs::path, fs::path>> pairs;
     if (fs::is_directory(old_path)) {
@@ -229,8 +257,10 @@ int main(int argc, char** argv) {
                         same = a == b;
                     } else if (mode == "statistical" && error_blocks > 1 &&
                                error_partners.count(column)) {
-                        // log of a standard-error estimate from R blocks: sd 1/sqrt(2(R-1)).
-                        const double sd = std::sqrt(2.0) / std::sqrt(2.0 * (error_blocks - 1));
+                        // log of a standard-error estimate from R blocks of kurtosis K: sd
+                        // sqrt((K-1)/(4(R-1))), 1/sqrt(2(R-1)) for Gaussian blocks; two such.
+                        const double sd = std::sqrt(2.0 * (kurtosis_of(column) - 1.0) /
+                                                    (4.0 * (error_blocks - 1)));
                         const double z =
                             (x > 0.0 && y > 0.0)
                                 ? std::log(x / y) / sd

@@ -27,13 +27,15 @@ target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}
 # estimates from the case's smallest number of independent blocks (realizations), derived
 # z columns skipped. Per case, what has no error of its own or sits on a data-dependent grid
 # (tested: every case passes against a run at --seed 2, golden_data/README.md):
+# Spectra average M Hann segments per block (Gamma-distributed, kurtosis 3 + 6/M): their error
+# estimates spread wider than Gaussian blocks' (r1_equilibrium M = 8, scaling_collapse_g 4).
 set(golden_args_r1_equilibrium --error-blocks 96 --partner lhs_T0=lhs_error --skip omega_hat
-    --skip chi2_imag_plus --skip chi2_imag_minus)
+    --skip chi2_imag_plus --skip chi2_imag_minus --kurtosis S_error=3.75 --kurtosis lhs_error=3.75)
 set(golden_args_boltzmann_profile --error-blocks 24)
 # Tail bins of ~2 counts: their error estimates spread far more than 1/sqrt(2(R-1)).
 set(golden_args_equipartition_r1 --error-blocks 12 --skip p_vx_error --skip p_vz_error)
 set(golden_args_scaling_collapse_g --error-blocks 24 --skip omega_hat --skip Z_minus_K_over_mg
-    --edge-nan)
+    --edge-nan --kurtosis S_hat_=4.5)
 # One row per realization: no error, and another trajectory's realizations are other samples.
 set(golden_args_steady_state_balance --error-blocks 24 --skip wall_force --skip injected_power
     --skip dissipated_power)

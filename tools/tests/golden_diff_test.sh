@@ -46,6 +46,18 @@ grep -q "column S_error" "$work/out" || { echo "did not name S_error" >&2; exit 
 # ... but it is for 3 blocks (sd of log 1.0).
 expect 0 "$work/small_error.tsv" "$work/old.tsv" --error-blocks 3
 
+# --kurtosis: an error 2.2 times smaller, for 50 blocks, is too far for Gaussian blocks (log
+# ratio 0.8, sd 0.14, threshold ~3.8 sd) but not for blocks of kurtosis 9 (sd 0.29); the
+# prefix picks the columns: the same ratio in density_error is still a difference.
+table "$work/k_spectrum.tsv" "omega density_measured density_error S S_error" "1 0.50 0.01 2.0 0.045" "2 0.40 0.01 1.0 0.1"
+table "$work/k_density.tsv" "omega density_measured density_error S S_error" "1 0.50 0.0045 2.0 0.1" "2 0.40 0.01 1.0 0.1"
+expect 1 "$work/k_spectrum.tsv" "$work/old.tsv" --error-blocks 50
+expect 0 "$work/k_spectrum.tsv" "$work/old.tsv" --error-blocks 50 --kurtosis S_=9
+expect 1 "$work/k_density.tsv" "$work/old.tsv" --error-blocks 50 --kurtosis S_=9
+grep -q "column density_error" "$work/out" || { echo "did not name density_error" >&2; exit 1; }
+expect 2 "$work/k_spectrum.tsv" "$work/old.tsv" --error-blocks 50 --kurtosis S_=0.5
+expect 2 "$work/k_spectrum.tsv" "$work/old.tsv" --error-blocks 50 --kurtosis =9
+
 # The grid column has no error: compared by tolerance.
 table "$work/grid.tsv" "omega density_measured density_error S S_error" "1.5 0.50 0.01 2.0 0.1" "2 0.40 0.01 1.0 0.1"
 expect 1 "$work/grid.tsv" "$work/old.tsv" --error-blocks 50

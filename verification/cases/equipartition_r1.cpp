@@ -5,10 +5,12 @@
 // and Maxwellian velocity distributions with those variances.
 #include "../cases.hpp"
 #include "../ensemble.hpp"
+#include "../hard_disk_eos.hpp"
 #include "column_scenes.hpp"
 #include "statistics_helpers.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace gfdr::verify {
 namespace {
@@ -34,9 +36,27 @@ double gaussian_bin_probability(double low, double high, double variance) {
     return 0.5 * (std::erf(high / s) - std::erf(low / s));
 }
 
+// The height bins tested, fixed before any data are seen (so that the number of comparisons,
+// hence the threshold, does not depend on the trajectory): those where the hydrostatic profile
+// at T0 expects at least 1000 disk-samples per realization.
+std::vector<std::size_t> tested_height_bins(const Scene& scene, std::size_t samples) {
+    const double bin_width = scene.profile_bin_width;
+    std::vector<double> edges;
+    for (double z = 0.0; z <= 20.0 * scene.wall_temperature / scene.gravity; z += bin_width)
+        edges.push_back(z);
+    const std::vector<double> density = hydrostatic_bin_density(
+        scene.particles / scene.width, scene.wall_temperature, scene.gravity, edges);
+    std::vector<std::size_t> bins;
+    for (std::size_t b = 0; b < density.size(); ++b)
+        if (density[b] * bin_width * scene.width * static_cast<double>(samples) >= 1000.0)
+            bins.push_back(b);
+    return bins;
+}
+
+// Height bins without at least `min_count` disk-samples in every realization are left out.
 Measured measure(const std::vector<Realization>& runs, int particles, double expected_vx2,
-                 double expected_vz2, double bin_width, int velocity_bins,
-                 double velocity_bin_width) {
+                 double expected_vz2, double bin_width, const std::vector<std::size_t>& bins,
+                 double min_count, int velocity_bins, double velocity_bin_width) {
     Measured m;
     std::vector<double> kinetic, com;
     for (const Realization& r : runs) {
@@ -50,13 +70,11 @@ Measured measure(const std::vector<Realization>& runs, int particles, double exp
     }
     m.kinetic = mean_error(kinetic);
     m.com = mean_error(com);
-    // Height bins with at least 200 disk-samples in every realization.
-    const std::size_t bins = runs[0].profile.size();
-    for (std::size_t b = 0; b < bins; ++b) {
+    for (const std::size_t b : bins) {
         std::vector<double> vx2, vz2;
         bool enough = true;
         for (const Realization& r : runs) {
-            if (b >= r.profile.size() || r.profile[b].count < 200) enough = false;
+            if (b >= r.profile.size() || r.profile[b].count < min_count) enough = false;
             if (b < r.profile.size()) {
                 vx2.push_back(r.profile[b].m_vx2);
                 vz2.push_back(r.profile[b].m_vz2);
@@ -113,8 +131,13 @@ CaseResult equipartition_r1(const CaseOptions& options) {
         report_progress(options, "r = 1 column", d, t);
     });
     const double vx2 = 1.0 - 1.0 / n, vz2 = 1.0;
-    const Measured m =
-        measure(runs, n, vx2, vz2, scene.profile_bin_width, velocity_bins, velocity_bin_width);
+    // Every realization records the same number of samples, and the profile with each.
+    const std::vector<std::size_t> bins = tested_height_bins(scene, runs[0].samples.size());
+    const Measured m = measure(runs, n, vx2, vz2, scene.profile_bin_width, bins, 1.0, velocity_bins,
+                               velocity_bin_width);
+    if (m.heights.rows.size() != bins.size())
+        throw std::runtime_error("equipartition_r1: a tested height bin is empty in some "
+                                 "realization (the hydrostatic expectation is >= 1000 samples)");
 
     // The power runs: the same column at r = 0.98, judged against the r = 1 expectations.
     Scene inelastic = scene;
@@ -126,8 +149,9 @@ CaseResult equipartition_r1(const CaseOptions& options) {
     const auto power_runs =
         run_ensemble(power_plan, equilibrate(inelastic, 3000.0),
                      [&](int d, int t) { report_progress(options, "r = 0.98 column", d, t); });
-    const Measured p = measure(power_runs, n, vx2, vz2, scene.profile_bin_width, velocity_bins,
-                               velocity_bin_width);
+    // The colder r = 0.98 column is lower: its bins with too few samples are left out.
+    const Measured p = measure(power_runs, n, vx2, vz2, scene.profile_bin_width, bins, 200.0,
+                               velocity_bins, velocity_bin_width);
 
     // Budget: 5 comparisons share the case's false-failure rate.
     const double rate = case_false_failure_rate / 5;
@@ -161,8 +185,11 @@ CaseResult equipartition_r1(const CaseOptions& options) {
         "the exactly conserved total x-momentum (zero) lowers <m vx^2> by the factor 1 - 1/N = " +
         std::to_string(vx2) + ": included in the expectation");
     result.notes.push_back(
-        "height bins need >= 200 disk-samples in every realization; velocity bins with "
-        "Maxwellian probability > 1e-4");
+        "height bins tested: those where the hydrostatic profile at T0 expects >= 1000 "
+        "disk-samples per realization (fixed before the run: " +
+        std::to_string(bins.size()) +
+        " bins); the power runs' bins need >= 200 in every "
+        "realization; velocity bins with Maxwellian probability > 1e-4");
     for (const auto* ensemble : {&runs, &power_runs})
         for (const Realization& r : *ensemble)
             result.events += static_cast<double>(r.counts_end.events);
