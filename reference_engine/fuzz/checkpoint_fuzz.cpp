@@ -102,7 +102,8 @@ void check_round_trip(const gfdr::Checkpoint& first) {
     if (!same_array(a.counter, b.counter) || !same_array(a.wall_draws, b.wall_draws) ||
         !same_array(a.rapid_collisions, b.rapid_collisions) || !same_array(a.cell, b.cell))
         fail("an integer array");
-    if (!same_events(a.event, b.event) || !same_events(a.candidate, b.candidate))
+    if (!same_events(a.event, b.event) || !same_events(a.candidate, b.candidate) ||
+        !same_events(a.runner_up, b.runner_up))
         fail("an event array");
     if (!same_bits(a.now, b.now) || !same_bits(a.time_offset, b.time_offset) ||
         !same_bits(a.gravity, b.gravity) || !same_bits(a.last_event_time, b.last_event_time) ||
