@@ -12,7 +12,9 @@
 namespace gfdr {
 
 // Version 4 adds each disk's runner-up pair; version 3 files are read with a lower bound in
-// its place (the same trajectory; a few more full searches).
+// its place (the trajectory continuing a version 4 file of the same state would take; a few
+// more full searches; the build that wrote a version 3 file continues it identically only up
+// to the next clock re-origin).
 inline constexpr std::uint32_t checkpoint_format_version = 4;
 inline constexpr std::uint32_t oldest_readable_checkpoint_version = 3;
 

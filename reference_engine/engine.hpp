@@ -185,7 +185,8 @@ class Engine {
     std::vector<std::uint64_t> wall_draws_, rapid_collisions_;
     std::vector<std::uint32_t> cell_;
     std::vector<Event> event_;
-    std::vector<Event> candidate_; // best pair found since the last full search, or a bound
+    // The best pair found since the last full search (possibly stale by now), or a bound.
+    std::vector<Event> candidate_;
     std::vector<Event> runner_up_; // the next best, or a lower bound on it
     CellGrid grid_;
     HeapQueue heap_queue_;

@@ -144,7 +144,9 @@ TEST(Oracle, SameLongRunStatistics) {
     }
 }
 
-// No overlap beyond 1e-10 sigma after 1e7 events in dense and inelastic scenes.
+// No overlap beyond 1e-10 sigma after 1e7 events in dense and inelastic scenes. The runs end
+// at t ~ 9200 and ~14900: 8 and 14 clock re-origins, after each of which reused pair times
+// (rounded at the old origin) meet fresh ones (rounded at the new).
 void expect_no_overlap(const char* toml, std::uint64_t events) {
     Scene scene = test::scene_from(toml);
     Engine engine(scene);
@@ -162,6 +164,7 @@ void expect_no_overlap(const char* toml, std::uint64_t events) {
         ASSERT_TRUE(std::isfinite(s.K) && std::isfinite(s.Z));
     }
     ::testing::Test::RecordProperty("worst_gap", std::to_string(worst));
+    ::testing::Test::RecordProperty("end_time", std::to_string(engine.time()));
 }
 
 TEST(NoOverlap, DenseColumnTenMillionEvents) {
