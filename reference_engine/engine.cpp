@@ -103,6 +103,14 @@ Engine::Engine(const Scene& scene, EngineState state, EngineOptions options)
             throw ConfigError(scene.source +
                               ": the state's cell grid or events do not fit this scene "
                               "(changed width, cell size, grid height or gravity?)");
+    // Not stored: how many times each disk crossed the periodic edge since its stored state
+    // follows from where it is now and the column it is in.
+    const double column_width = grid_.cell_width();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x_now = disk_[i].x + disk_[i].vx * (now_ - disk_[i].time);
+        const double centre = (grid_.column_of(cell_[i]) + 0.5) * column_width;
+        disk_[i].wraps = static_cast<std::int32_t>(std::round((x_now - centre) / width_));
+    }
     build_cells_and_queue(false);
 }
 
@@ -171,9 +179,12 @@ double Engine::height_at(std::uint32_t i, double dt) const {
 }
 
 // The multiple of the width nearest to dx. Nearly always 0: the branch avoids a libm call.
+std::int32_t Engine::nearest_image_in_widths(double dx) const {
+    if (dx > -0.5 * width_ && dx < 0.5 * width_) return 0;
+    return static_cast<std::int32_t>(std::round(dx / width_));
+}
 double Engine::nearest_image(double dx) const {
-    if (dx > -0.5 * width_ && dx < 0.5 * width_) return 0.0;
-    return width_ * std::round(dx / width_);
+    return width_ * static_cast<double>(nearest_image_in_widths(dx));
 }
 
 double Engine::minimum_image(double dx) const {
@@ -198,6 +209,7 @@ void Engine::advance(std::uint32_t i) {
         disk_[i].x -= width_ * std::floor(disk_[i].x / width_);
         if (disk_[i].x >= width_) disk_[i].x = 0.0;
     }
+    disk_[i].wraps = 0;
 }
 
 void Engine::advance_to(double t) {
@@ -363,9 +375,11 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
     const std::uint32_t columns = grid_.columns();
     switch (kind) {
     case EventKind::cell_x_plus:
+        if (column + 1 == columns) ++disk_[i].wraps;
         column = column + 1 == columns ? 0 : column + 1;
         break;
     case EventKind::cell_x_minus:
+        if (column == 0) --disk_[i].wraps;
         column = column == 0 ? columns - 1 : column - 1;
         break;
     case EventKind::cell_z_plus:
@@ -424,11 +438,14 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
         }
     };
     const bool free_flight = gravity_ == 0.0;
-    auto consider_partner = [&](std::uint32_t j) {
+    // The periodic image: the multiple of the width nearest to the disks' x distance now.
+    // Neighbours in the cell grid have it from how often each crossed the periodic edge since
+    // its stored state (Disk::wraps) and which side column they are in: the same integer, so
+    // the same double, as nearest_image() of the distance, without computing the distance.
+    auto consider_partner = [&](std::uint32_t j, std::int32_t image_in_widths) {
         const double tj = disk_[j].time;
-        // The periodic image, chosen where the disks are now (neighbours: |dx| < width/2).
-        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - tj) - xi_now;
-        const double image = nearest_image(raw_now);
+        const double image = width_ * static_cast<double>(image_in_widths + disk_[j].wraps);
+        assert(image == nearest_image(disk_[j].x + disk_[j].vx * (now_ - tj) - xi_now));
         // Both disks at the later of their local times. One of the two shifts is exactly 0,
         // and x + v * 0, z + 0 * (...) and vz - g * 0 are exact: the same numbers as moving
         // only the earlier disk, without a branch that mispredicts half the time.
@@ -456,8 +473,11 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
         // the image nearest at the check can come into contact.
         const double reach = 0.45 * (0.5 * width_ - sigma_);
         if (vxi != 0.0) consider(now_ + reach / std::fabs(vxi), EventKind::horizon);
-        for (std::uint32_t j = 0; j < disk_.size(); ++j)
-            if (j != i) consider_partner(j);
+        for (std::uint32_t j = 0; j < disk_.size(); ++j) {
+            if (j == i) continue;
+            const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - xi_now;
+            consider_partner(j, nearest_image_in_widths(raw_now) - disk_[j].wraps);
+        }
     } else {
         const std::uint32_t cell = cell_[i];
         const std::uint32_t column = grid_.column_of(cell), row = grid_.row_of(cell);
@@ -477,13 +497,18 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
             consider(now_ + fall_time(zi_now - row * h, vzi_now, gravity_),
                      EventKind::cell_z_minus);
 
-        auto scan = [&](std::uint32_t c, std::uint32_t r) {
-            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
-                 j = grid_.next(j))
-                if (j != i) consider_partner(j);
-        };
         const std::uint32_t left = column == 0 ? columns - 1 : column - 1;
         const std::uint32_t right = column + 1 == columns ? 0 : column + 1;
+        // The left column of column 0 is the last one, one width further on (and mirrored).
+        const std::int32_t across_left = column == 0 ? 1 : 0;
+        const std::int32_t across_right = column + 1 == columns ? -1 : 0;
+        auto scan = [&](std::uint32_t c, std::uint32_t r) {
+            const std::int32_t across = c == column ? 0 : c == left ? across_left : across_right;
+            const std::int32_t image_in_widths = across - disk_[i].wraps;
+            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
+                 j = grid_.next(j))
+                if (j != i) consider_partner(j, image_in_widths);
+        };
         const std::uint32_t row_low = row > 0 ? row - 1 : 0;
         const std::uint32_t row_high = row + 1 < rows ? row + 1 : row;
         if (reason == EventKind::none) {
@@ -635,7 +660,7 @@ double Engine::min_gap_neighbours() const {
 
 std::size_t Engine::memory_bytes() const {
     const std::size_t n = disk_.size();
-    const std::size_t per_disk = 6 * sizeof(double) + 3 * sizeof(std::uint64_t) +
+    const std::size_t per_disk = sizeof(Disk) + sizeof(double) + 2 * sizeof(std::uint64_t) +
                                  sizeof(std::uint32_t) + 3 * sizeof(Event) +
                                  2 * sizeof(std::uint32_t) /* cell links */;
     const std::size_t queue = options_.queue == QueueKind::calendar

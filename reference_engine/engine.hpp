@@ -156,6 +156,7 @@ class Engine {
     double height_at(std::uint32_t i, double dt) const;
     double minimum_image(double dx) const;
     double nearest_image(double dx) const;
+    std::int32_t nearest_image_in_widths(double dx) const; // the same multiple, as an integer
 
     void queue_update(std::uint32_t i, double t) {
         if (options_.oracle)
@@ -174,11 +175,14 @@ class Engine {
     EngineOptions options_;
     double width_, sigma_ = 1.0, top_contact_height_;
     std::optional<double> step_time_; // relative to time_offset_
-    // What predict() reads of every neighbour, in one cache line's worth (48 bytes) per disk
+    // What predict() reads of every neighbour, in 56 bytes per disk
     // instead of six arrays: the state at the disk's local time and its velocity counter.
     struct Disk {
         double x, z, vx, vz, time;
         std::uint64_t counter;
+        // Crossings of the periodic edge since the stored state (x + vx (now - time) is its
+        // column's x plus wraps widths); 0 after every advance.
+        std::int32_t wraps = 0;
     };
     std::vector<Disk> disk_;
     std::vector<double> last_collision_;
