@@ -259,7 +259,7 @@ void Engine::process(std::uint32_t i) {
     }
     switch (event.kind) {
     case EventKind::pair:
-        if (disk_[event.partner].counter != event.partner_counter) {
+        if (!current(event)) {
             ++counts_.invalidated;
             predict(i, EventKind::pair);
             return;
@@ -407,10 +407,10 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
 // just became adjacent is searched, if any, and the pairs found before are reused: a partner
 // whose velocity changed since re-predicted itself then (fully), checking this disk if it was
 // a neighbour, so that pair is held by the partner; a disk that became a neighbour since was
-// checked by whichever of the two crossed (it scans the cells that became adjacent). The pairs
-// left are with unchanged partners, whose times are the ones found before. Past a stale pair only a
-// lower bound on the next one is known: an event of kind none at that time, which makes a full
-// search when it is reached.
+// checked by whichever of the two crossed (it scans the cells that became adjacent). The
+// pairs left are with unchanged partners, whose times are the ones found before. Past a stale
+// pair only a lower bound on the next one is known: an event of kind none at that time, which
+// makes a full search when it is reached.
 void Engine::predict(std::uint32_t i, EventKind reason) {
     Event other{never, 0, i, EventKind::none}; // walls, cell exits, horizon
     auto consider = [&](double t, EventKind kind) {

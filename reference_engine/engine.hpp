@@ -175,8 +175,8 @@ class Engine {
     EngineOptions options_;
     double width_, sigma_ = 1.0, top_contact_height_;
     std::optional<double> step_time_; // relative to time_offset_
-    // What predict() reads of every neighbour, in 56 bytes per disk
-    // instead of six arrays: the state at the disk's local time and its velocity counter.
+    // What predict() reads of every neighbour, in 56 bytes per disk instead of seven arrays:
+    // the state at the disk's local time, its velocity counter and its edge crossings.
     struct Disk {
         double x, z, vx, vz, time;
         std::uint64_t counter;
