@@ -499,21 +499,28 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
 
         const std::uint32_t left = column == 0 ? columns - 1 : column - 1;
         const std::uint32_t right = column + 1 == columns ? 0 : column + 1;
-        // The left column of column 0 is the last one, one width further on (and mirrored).
-        const std::int32_t across_left = column == 0 ? 1 : 0;
-        const std::int32_t across_right = column + 1 == columns ? -1 : 0;
-        auto scan = [&](std::uint32_t c, std::uint32_t r) {
-            const std::int32_t across = c == column ? 0 : c == left ? across_left : across_right;
-            const std::int32_t image_in_widths = across - disk_[i].wraps;
+        // Each column's periodic image for this disk, once per prediction: the left column of
+        // column 0 is the last one, one width further on (and mirrored on the right).
+        const std::int32_t own_wraps = disk_[i].wraps;
+        const std::int32_t image_left = (column == 0 ? 1 : 0) - own_wraps;
+        const std::int32_t image_centre = -own_wraps;
+        const std::int32_t image_right = (column + 1 == columns ? -1 : 0) - own_wraps;
+        auto scan = [&](std::uint32_t c, std::uint32_t r, std::int32_t image_in_widths) {
             for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
                  j = grid_.next(j))
                 if (j != i) consider_partner(j, image_in_widths);
         };
+        auto scan_row = [&](std::uint32_t r) {
+            scan(left, r, image_left);
+            scan(column, r, image_centre);
+            scan(right, r, image_right);
+        };
         const std::uint32_t row_low = row > 0 ? row - 1 : 0;
         const std::uint32_t row_high = row + 1 < rows ? row + 1 : row;
+        // The order of the scans does not matter: offer() keeps the two earliest by a total
+        // order (time, then partner), and each neighbour sits in one cell.
         if (reason == EventKind::none) {
-            for (const std::uint32_t c : {left, column, right})
-                for (std::uint32_t r = row_low; r <= row_high; ++r) scan(c, r);
+            for (std::uint32_t r = row_low; r <= row_high; ++r) scan_row(r);
         } else {
             const Event &best = candidate_[i], &next = runner_up_[i];
             const Event bound{next.time, 0, i, EventKind::none};
@@ -527,19 +534,15 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
             switch (reason) {
             case EventKind::cell_x_plus:
             case EventKind::cell_x_minus: {
-                const std::uint32_t c = reason == EventKind::cell_x_plus ? right : left;
-                for (std::uint32_t r = row_low; r <= row_high; ++r) scan(c, r);
+                const bool to_right = reason == EventKind::cell_x_plus;
+                for (std::uint32_t r = row_low; r <= row_high; ++r)
+                    scan(to_right ? right : left, r, to_right ? image_right : image_left);
                 break;
             }
             case EventKind::cell_z_plus:
             case EventKind::cell_z_minus: {
                 const bool up = reason == EventKind::cell_z_plus;
-                if (up ? row + 1 < rows : row > 0) {
-                    const std::uint32_t r = up ? row + 1 : row - 1;
-                    scan(left, r);
-                    scan(column, r);
-                    scan(right, r);
-                }
+                if (up ? row + 1 < rows : row > 0) scan_row(up ? row + 1 : row - 1);
                 break;
             }
             default: // an invalidated pair: no new neighbours
