@@ -176,7 +176,10 @@ class CalendarQueue {
         window_end_ = static_cast<double>(bucket + buckets_);
     }
 
-    void insert(std::uint32_t i, std::uint32_t where) {
+    // insert() and remove() are forced inline into update(), and note_pop() kept out of line:
+    // GCC 12 decides the other way round, at 4% more instructions per collision (callgrind,
+    // box at area fraction 0.5: 2760 -> 2654).
+    [[gnu::always_inline]] void insert(std::uint32_t i, std::uint32_t where) {
         Node& node = node_[i];
         node.where = where;
         if (where == in_near)
@@ -192,7 +195,7 @@ class CalendarQueue {
         }
     }
 
-    void remove(std::uint32_t i) {
+    [[gnu::always_inline]] void remove(std::uint32_t i) {
         const Node& node = node_[i];
         if (node.where == in_near)
             erase(near_, node.heap_position);
@@ -245,7 +248,7 @@ class CalendarQueue {
     }
 
     // Trigger 1 (refill) and trigger 3 (measured pop spacing), at each pop.
-    void note_pop(double t) {
+    [[gnu::noinline]] void note_pop(double t) {
         // At least N/2 updates without a pop: the times were (re)filled in bulk (initial
         // prediction, restore, gravity step, clock shift). Size the buckets for the new times.
         const bool refilled = updates_since_pop_ >= std::max<std::uint64_t>(size_ / 2, 16);
