@@ -34,9 +34,11 @@ std::vector<LoggedEvent> log_first_collisions(const Scene& scene, bool oracle, i
 
 // The fast engine and the oracle agree event by event (kind, disks, time to 1e-9) for the
 // first five collisions per disk; beyond that, chaos amplifies roundoff differences.
-void expect_same_events(const char* toml, double time_limit, double cell_size = 1.0) {
+void expect_same_events(const char* toml, double time_limit, double cell_size = 1.0,
+                        double grid_height = 0.0) {
     Scene scene = test::scene_from(toml);
     scene.cell_size = cell_size;
+    scene.grid_height = grid_height;
     const auto fast = log_first_collisions(scene, false, 5, time_limit);
     const auto oracle = log_first_collisions(scene, true, 5, time_limit);
     // Compare up to the point where the fast log shows five collisions for every disk.
@@ -92,6 +94,11 @@ TEST(Oracle, ClosedBoxCells1p5) {
 }
 TEST(Oracle, ClosedBoxCells2) {
     expect_same_events(test::closed_box, 100.0, 2.0);
+}
+
+// A grid only 3 rows high: most of the column crowds into the open top row, ~10 disks a cell.
+TEST(Oracle, DenseColumnCrowdedTopRow) {
+    expect_same_events(test::dense_column, 50.0, 1.0, 3.0);
 }
 
 TEST(Oracle, ComparisonHasPower) {
