@@ -176,9 +176,9 @@ class CalendarQueue {
         window_end_ = static_cast<double>(bucket + buckets_);
     }
 
-    // insert() and remove() are forced inline into update(), and note_pop() kept out of line:
-    // GCC 12 decides the other way round, at 4% more instructions per collision (callgrind,
-    // box at area fraction 0.5: 2760 -> 2654).
+    // insert() and remove() are forced inline (into update(); insert() also into advance() and
+    // rebuild()), and note_pop() is kept out of line: GCC 12 decides the other way round, at 4%
+    // more instructions per collision (callgrind, box at area fraction 0.5: 2654 -> 2760).
     [[gnu::always_inline]] void insert(std::uint32_t i, std::uint32_t where) {
         Node& node = node_[i];
         node.where = where;

@@ -96,7 +96,7 @@ TEST(Oracle, ClosedBoxCells2) {
     expect_same_events(test::closed_box, 100.0, 2.0);
 }
 
-// A grid only 3 rows high: most of the column crowds into the open top row, ~10 disks a cell.
+// A grid only 3 rows high: most of the column crowds into the open top row, ~13 disks a cell.
 TEST(Oracle, DenseColumnCrowdedTopRow) {
     expect_same_events(test::dense_column, 50.0, 1.0, 3.0);
 }
