@@ -5,7 +5,7 @@ target_compile_definitions(bench_events PRIVATE GFDR_SCENE_DIR="${PROJECT_SOURCE
 
 # Smoke run: seconds, no timing assertion.
 add_test(NAME bench_events_smoke
-  COMMAND bench_events "--benchmark_filter=^(box_phi0.05/cell:1/|box_phi0.05/cell:auto/|paper_r0.99_g1e-3/cell:2/|box_square_phi0.5/N:1000/)" --benchmark_min_time=0.01 --benchmark_format=json)
+  COMMAND bench_events "--benchmark_filter=^(box_phi0.05/cell:1/|box_phi0.05/cell:auto/|paper_r0.99_g1e-3/cell:2/|paper_r0.999_g1e-3/cell:auto/|box_square_phi0.5/N:1000/)" --benchmark_min_time=0.01 --benchmark_format=json)
 set_tests_properties(bench_events_smoke PROPERTIES LABELS bench)
 include(bench_queues.cmake)
 

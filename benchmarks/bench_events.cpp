@@ -109,7 +109,7 @@ std::string number(double v) {
 std::vector<Case> all_cases() {
     std::vector<Case> cases;
     // cell 0: numerics.cell_size = 0, the automatic choice (scene.hpp, cell_size_for).
-    for (const double cell : {0.0, 1.0, 1.5, 2.0}) {
+    for (const double cell : {0.0, 1.0, 1.5, 2.0, 3.0}) {
         const std::string suffix = cell == 0.0 ? "/cell:auto" : "/cell:" + number(cell);
         // 20 time units after the start from the stationary state: any transient of the
         // restart (fresh wall streams, events predicted afresh) is gone.
@@ -117,6 +117,14 @@ std::vector<Case> all_cases() {
                          "paper_r1_g1e-2.tsv", 20.0, 2.0, cell});
         cases.push_back({"paper_r0.99_g1e-3" + suffix, "paper_r0.99_g1e-3.toml", false,
                          "paper_r0.99_g1e-3.tsv", 20.0, 0.5, cell});
+        // The dilute columns of Fig. 11 (r = 0.996, 0.998, 0.999: K ~ 0.13, 0.23, 0.38): with
+        // cells of 1 sigma, 3.7, 8 and 14 cell crossings per collision.
+        cases.push_back({"paper_r0.996_g1e-3" + suffix, "paper_r0.996_g1e-3.toml", false,
+                         "paper_r0.996_g1e-3.tsv", 20.0, 4.0, cell});
+        cases.push_back({"paper_r0.998_g1e-3" + suffix, "paper_r0.998_g1e-3.toml", false,
+                         "paper_r0.998_g1e-3.tsv", 20.0, 20.0, cell});
+        cases.push_back({"paper_r0.999_g1e-3" + suffix, "paper_r0.999_g1e-3.toml", false,
+                         "paper_r0.999_g1e-3.tsv", 20.0, 20.0, cell});
         for (const auto& [phi, interval] : std::vector<std::pair<const char*, double>>{
                  {"0.05", 2.0}, {"0.2", 1.0}, {"0.5", 0.2}, {"0.7", 0.05}})
             cases.push_back({std::string("box_phi") + phi + suffix,

@@ -209,12 +209,12 @@ double hard_disk_pressure(double area_fraction, double temperature) {
 // Hydrostatic column (dp = -n m g dz, m = 1) of N/L disks per unit width: the wall carries
 // p0 = N g / L, and the disk-weighted mean of phi is (1/p0) * integral of phi dp over [0, p0]
 // = phi0 - (1/p0) * integral of p(phi) dphi over [0, phi0], phi0 the area fraction at the wall.
-double column_mean_area_fraction(const Scene& scene) {
+double column_mean_area_fraction(const Scene& scene, double temperature) {
     const double wall_pressure = scene.particles * scene.gravity / scene.width;
     double low = 0.0, high = 0.9; // p(phi) is increasing; the fluid stays below 0.9
     for (int step = 0; step < 60; ++step) {
         const double middle = 0.5 * (low + high);
-        (hard_disk_pressure(middle, scene.wall_temperature) < wall_pressure ? low : high) = middle;
+        (hard_disk_pressure(middle, temperature) < wall_pressure ? low : high) = middle;
     }
     const double wall_fraction = low;
     constexpr int intervals = 64; // Simpson's rule: p(phi) is smooth below 0.9
@@ -222,10 +222,28 @@ double column_mean_area_fraction(const Scene& scene) {
     double integral = 0.0;
     for (int k = 0; k <= intervals; ++k) {
         const double weight = (k == 0 || k == intervals) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-        integral += weight * hard_disk_pressure(k * h, scene.wall_temperature);
+        integral += weight * hard_disk_pressure(k * h, temperature);
     }
     integral *= h / 3.0;
     return wall_fraction - integral / wall_pressure;
+}
+
+// An open column on a thermal wall is heated from below and cooled by its collisions: it
+// settles at the wall temperature times the fit of the paper's Fig. 2 (Wakou & Isobe: the
+// kinetic energy per disk 1.04 Lambda^-1.48 k_B T0; within 3% of the stationary states of
+// r = 0.99 ... 0.999 at N_z = 50 in golden_data/reproduce_paper), Lambda = (sqrt(pi)/2) N_z (1 -
+// r^2)^(1/2), N_z = N sigma / L the disks per unit width; never above T0 (r -> 1 is equilibrium at
+// T0).
+bool heated_open_column(const Scene& scene) {
+    return scene.gravity > 0.0 && !scene.top_wall_height &&
+           scene.bottom_wall == BottomWall::thermal;
+}
+double column_temperature(const Scene& scene) {
+    if (scene.restitution >= 1.0 || !heated_open_column(scene)) return scene.wall_temperature;
+    const double layers = scene.particles / scene.width; // N_z, sigma = 1
+    const double lambda = 0.5 * std::sqrt(std::numbers::pi) * layers *
+                          std::sqrt(1.0 - scene.restitution * scene.restitution);
+    return scene.wall_temperature * std::min(1.0, 1.04 * std::pow(lambda, -1.48));
 }
 
 } // namespace
@@ -236,7 +254,9 @@ double expected_area_fraction(const Scene& scene) {
                            ? scene.particles * disk_area / (scene.width * *scene.top_wall_height)
                            : 0.0;
     // Gravity only packs a closed box more: take the denser of the two.
-    return scene.gravity > 0.0 ? std::max(box, column_mean_area_fraction(scene)) : box;
+    return scene.gravity > 0.0
+               ? std::max(box, column_mean_area_fraction(scene, column_temperature(scene)))
+               : box;
 }
 
 // Cells across the width the cell list needs: with 4 or more, every disk of a 3x3 block is
@@ -245,9 +265,11 @@ constexpr double min_cells_across = 4.0;
 
 double cell_size_for(const Scene& scene) {
     if (scene.cell_size > 0.0) return scene.cell_size;
-    // Inelastic scenes get 1: they cool and pack below their elastic estimate (the paper's
-    // r = 0.99 column: mean area fraction 0.34, fastest with cells of 1 sigma).
-    if (scene.restitution < 1.0) return 1.0;
+    // Inelastic scenes get 1 unless heated open columns (column_temperature): without heat
+    // they cool and pack without bound. Those columns cluster, so they are denser than the
+    // estimate (the paper's r = 0.99: estimate 0.17, measured 0.34; both fastest with cells
+    // of 1 sigma), but the dilute ones (r >= 0.998 at N_z = 50) still gain from coarser cells.
+    if (scene.restitution < 1.0 && !heated_open_column(scene)) return 1.0;
     const double area_fraction = expected_area_fraction(scene);
     if (area_fraction < automatic_coarse_cell_threshold && scene.width >= min_cells_across * 2.0)
         return 2.0;

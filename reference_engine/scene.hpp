@@ -77,14 +77,16 @@ std::string scene_to_toml(const Scene& scene);
 double initial_band_top(const Scene& scene);
 
 // The disk-weighted mean area fraction the scene is expected to reach: N pi/4 / (L H) in a
-// closed box; in a column, the hydrostatic equilibrium column at the wall temperature
-// (Henderson's equation of state). Inelastic columns are colder, so denser, than this.
+// closed box; in a column, the hydrostatic column (Henderson's equation of state) at the wall
+// temperature, or for an inelastic open column on a thermal wall at the granular temperature
+// of the paper's fit (scene.cpp). Inelastic columns cluster, so are denser than this.
 double expected_area_fraction(const Scene& scene);
 
 // The cell edge the engine uses: numerics.cell_size, or when it is 0 the measured fastest
-// (benchmarks/README.md) for an elastic scene by its expected area fraction: 2 sigma below
+// (benchmarks/README.md) by the expected area fraction: 2 sigma below
 // automatic_coarse_cell_threshold, 1.5 sigma below automatic_cell_threshold (each only where
-// 4 such cells fit across), else 1 sigma; always 1 sigma for an inelastic scene.
+// 4 such cells fit across), else 1 sigma; always 1 sigma for an inelastic scene that is not
+// an open column on a thermal wall (it cools and packs without bound).
 inline constexpr double automatic_coarse_cell_threshold = 0.06;
 inline constexpr double automatic_cell_threshold = 0.1;
 double cell_size_for(const Scene& scene);

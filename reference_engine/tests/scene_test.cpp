@@ -109,6 +109,26 @@ TEST(Scene, AutomaticCellSize) {
     EXPECT_EQ(
         cell_size_for(parse(column, {{"system.gravity", "0.001"}, {"system.restitution", "0.99"}})),
         1.0);
+    // Heated inelastic columns at the paper's N_z = 50, g = 1e-3: at the granular temperature
+    // of the paper's fit (K = 0.378 at r = 0.999, 0.227 at 0.998) r = 0.999 is dilute enough
+    // for 2 sigma and 0.998 for 1.5, each measured fastest (benchmarks/README.md, "Cells of the
+    // dilute columns"); r = 0.996 stays at 1. Not heated (elastic bottom) or closed: 1 sigma.
+    auto paper = [&](const char* restitution, std::vector<SceneOverride> more = {}) {
+        more.push_back({"system.gravity", "0.001"});
+        more.push_back({"system.restitution", restitution});
+        return parse(column, more);
+    };
+    EXPECT_NEAR(expected_area_fraction(paper("0.999")), 0.046, 0.002);
+    EXPECT_NEAR(expected_area_fraction(paper("0.998")), 0.071, 0.002);
+    EXPECT_NEAR(expected_area_fraction(paper("0.996")), 0.107, 0.002);
+    EXPECT_EQ(cell_size_for(paper("0.999")), 2.0);
+    EXPECT_EQ(cell_size_for(paper("0.998")), 1.5);
+    EXPECT_EQ(cell_size_for(paper("0.996")), 1.0);
+    EXPECT_EQ(cell_size_for(paper("0.999", {{"system.bottom_wall", "elastic"}})), 1.0);
+    EXPECT_EQ(cell_size_for(paper("0.999", {{"system.top_wall_height", "5000.0"}})), 1.0);
+    // r -> 1: the fit's temperature is capped at the wall's, the elastic column's estimate.
+    EXPECT_EQ(expected_area_fraction(paper("0.99999")),
+              expected_area_fraction(parse(column, {{"system.gravity", "0.001"}})));
     // Dilute, but 4 cells of 1.5 do not fit across; 4 of 1.5 but not of 2.
     const Scene narrow = parse(column, {{"system.width", "5.0"}, {"system.particles", "50"}});
     EXPECT_LT(expected_area_fraction(narrow), automatic_coarse_cell_threshold);
