@@ -38,6 +38,7 @@ struct Case {
     double interval = 1.0;  // simulated time per iteration
     double cell_size = 1.0; // 0: automatic
     gfdr::QueueKind queue = gfdr::QueueKind::calendar;
+    std::vector<gfdr::SceneOverride> overrides = {}; // applied to scene_toml
 };
 
 // x z vx vz per line after '#' comment lines (make_stationary's format).
@@ -61,9 +62,10 @@ gfdr::Engine engine_from_stationary(const gfdr::Scene& scene, const std::string&
 }
 
 void run_case(benchmark::State& state, const Case& c) {
-    gfdr::Scene scene = c.generated
-                            ? gfdr::parse_scene(c.scene_toml, "<" + c.name + ">")
-                            : gfdr::load_scene(std::string(GFDR_SCENE_DIR) + "/" + c.scene_toml);
+    gfdr::Scene scene =
+        c.generated
+            ? gfdr::parse_scene(c.scene_toml, "<" + c.name + ">")
+            : gfdr::load_scene(std::string(GFDR_SCENE_DIR) + "/" + c.scene_toml, c.overrides);
     scene.cell_size = c.cell_size;
     const gfdr::EngineOptions options{false, c.queue};
     gfdr::Engine engine =
@@ -121,6 +123,17 @@ std::vector<Case> all_cases() {
         // cells of 1 sigma, 3.7, 8 and 14 cell crossings per collision.
         cases.push_back({"paper_r0.996_g1e-3" + suffix, "paper_r0.996_g1e-3.toml", false,
                          "paper_r0.996_g1e-3.tsv", 20.0, 4.0, cell});
+        // Fig. 4's most dilute column, r = 0.992 at g = 5e-4: clustered like r = 0.99, but
+        // twice as tall (estimate 0.08, where the rule gives 1.5).
+        cases.push_back({"paper_r0.992_g5e-4" + suffix,
+                         "paper_r0.992_g1e-3.toml",
+                         false,
+                         "paper_r0.992_g5e-4.tsv",
+                         20.0,
+                         2.0,
+                         cell,
+                         gfdr::QueueKind::calendar,
+                         {{"system.gravity", "5e-4"}}});
         cases.push_back({"paper_r0.998_g1e-3" + suffix, "paper_r0.998_g1e-3.toml", false,
                          "paper_r0.998_g1e-3.tsv", 20.0, 20.0, cell});
         cases.push_back({"paper_r0.999_g1e-3" + suffix, "paper_r0.999_g1e-3.toml", false,

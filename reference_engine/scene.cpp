@@ -231,20 +231,29 @@ double column_mean_area_fraction(const Scene& scene, double temperature) {
 // An open column on a thermal wall is heated from below and cooled by its collisions: it
 // settles at the wall temperature times the fit of the paper's Fig. 2 (Wakou & Isobe: the
 // kinetic energy per disk 1.04 Lambda^-1.48 k_B T0; within 3% of the stationary states of
-// r = 0.99 ... 0.999 at N_z = 50 in golden_data/reproduce_paper), Lambda = (sqrt(pi)/2) N_z (1 -
-// r^2)^(1/2), N_z = N sigma / L the disks per unit width; never above T0 (r -> 1 is equilibrium at
-// T0).
+// r = 0.99 ... 0.999 at N_z = 50 in golden_data/reproduce_paper), never above T0 (r -> 1 is
+// equilibrium at T0).
 bool heated_open_column(const Scene& scene) {
     return scene.gravity > 0.0 && !scene.top_wall_height &&
            scene.bottom_wall == BottomWall::thermal;
 }
+// Lambda = (sqrt(pi)/2) N_z (1 - r^2)^(1/2), N_z = N sigma / L the disks per unit width: the
+// paper's measure of inelasticity; above ~1 the column is denser on top (density inversion).
+double inelasticity_parameter(const Scene& scene) {
+    const double layers = scene.particles / scene.width;
+    return 0.5 * std::sqrt(std::numbers::pi) * layers *
+           std::sqrt(1.0 - scene.restitution * scene.restitution);
+}
 double column_temperature(const Scene& scene) {
     if (scene.restitution >= 1.0 || !heated_open_column(scene)) return scene.wall_temperature;
-    const double layers = scene.particles / scene.width; // N_z, sigma = 1
-    const double lambda = 0.5 * std::sqrt(std::numbers::pi) * layers *
-                          std::sqrt(1.0 - scene.restitution * scene.restitution);
-    return scene.wall_temperature * std::min(1.0, 1.04 * std::pow(lambda, -1.48));
+    return scene.wall_temperature *
+           std::min(1.0, 1.04 * std::pow(inelasticity_parameter(scene), -1.48));
 }
+// Up to this Lambda the estimate at column_temperature picks the measured fastest cells
+// (r = 0.998 and 0.999 at N_z = 50: Lambda = 2.80, 1.98); beyond, the column gathers into a
+// dense cluster that the estimate misses, whatever its height (r = 0.992, Lambda = 5.59, at
+// g = 5e-4: estimate 0.08, but cells of 1.5 sigma 17% slower than 1; benchmarks/README.md).
+constexpr double coarse_cells_max_inelasticity = 3.0;
 
 } // namespace
 
@@ -265,11 +274,12 @@ constexpr double min_cells_across = 4.0;
 
 double cell_size_for(const Scene& scene) {
     if (scene.cell_size > 0.0) return scene.cell_size;
-    // Inelastic scenes get 1 unless heated open columns (column_temperature): without heat
-    // they cool and pack without bound. Those columns cluster, so they are denser than the
-    // estimate (the paper's r = 0.99: estimate 0.17, measured 0.34; both fastest with cells
-    // of 1 sigma), but the dilute ones (r >= 0.998 at N_z = 50) still gain from coarser cells.
-    if (scene.restitution < 1.0 && !heated_open_column(scene)) return 1.0;
+    // Inelastic scenes get 1 unless heated open columns (column_temperature) that do not
+    // cluster: without heat they cool and pack without bound, and a clustered column is far
+    // denser than its estimate (the paper's r = 0.99: 0.17 estimated, 0.34 measured).
+    if (scene.restitution < 1.0 && (!heated_open_column(scene) ||
+                                    inelasticity_parameter(scene) > coarse_cells_max_inelasticity))
+        return 1.0;
     const double area_fraction = expected_area_fraction(scene);
     if (area_fraction < automatic_coarse_cell_threshold && scene.width >= min_cells_across * 2.0)
         return 2.0;

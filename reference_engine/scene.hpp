@@ -86,7 +86,8 @@ double expected_area_fraction(const Scene& scene);
 // (benchmarks/README.md) by the expected area fraction: 2 sigma below
 // automatic_coarse_cell_threshold, 1.5 sigma below automatic_cell_threshold (each only where
 // 4 such cells fit across), else 1 sigma; always 1 sigma for an inelastic scene that is not
-// an open column on a thermal wall (it cools and packs without bound).
+// an open column on a thermal wall (it cools and packs without bound) or that clusters
+// (the paper's Lambda above 3).
 inline constexpr double automatic_coarse_cell_threshold = 0.06;
 inline constexpr double automatic_cell_threshold = 0.1;
 double cell_size_for(const Scene& scene);

@@ -113,10 +113,11 @@ TEST(Scene, AutomaticCellSize) {
     // of the paper's fit (K = 0.378 at r = 0.999, 0.227 at 0.998) r = 0.999 is dilute enough
     // for 2 sigma and 0.998 for 1.5, each measured fastest (benchmarks/README.md, "Cells of the
     // dilute columns"); r = 0.996 stays at 1. Not heated (elastic bottom) or closed: 1 sigma.
-    auto paper = [&](const char* restitution, std::vector<SceneOverride> more = {}) {
-        more.push_back({"system.gravity", "0.001"});
-        more.push_back({"system.restitution", restitution});
-        return parse(column, more);
+    auto paper = [&](const char* restitution, const std::vector<SceneOverride>& more = {}) {
+        std::vector<SceneOverride> overrides{{"system.gravity", "0.001"},
+                                             {"system.restitution", restitution}};
+        overrides.insert(overrides.end(), more.begin(), more.end()); // later ones win
+        return parse(column, overrides);
     };
     EXPECT_NEAR(expected_area_fraction(paper("0.999")), 0.046, 0.002);
     EXPECT_NEAR(expected_area_fraction(paper("0.998")), 0.071, 0.002);
@@ -124,6 +125,12 @@ TEST(Scene, AutomaticCellSize) {
     EXPECT_EQ(cell_size_for(paper("0.999")), 2.0);
     EXPECT_EQ(cell_size_for(paper("0.998")), 1.5);
     EXPECT_EQ(cell_size_for(paper("0.996")), 1.0);
+    // r = 0.992 at g = 5e-4 (Fig. 4): estimate 0.08, but a clustered column (Lambda = 5.6 > 3)
+    // and measured fastest at 1; r = 0.999 there is not clustered (Lambda = 2.0): 2 sigma.
+    EXPECT_LT(expected_area_fraction(paper("0.992", {{"system.gravity", "5e-4"}})),
+              automatic_cell_threshold);
+    EXPECT_EQ(cell_size_for(paper("0.992", {{"system.gravity", "5e-4"}})), 1.0);
+    EXPECT_EQ(cell_size_for(paper("0.999", {{"system.gravity", "5e-4"}})), 2.0);
     EXPECT_EQ(cell_size_for(paper("0.999", {{"system.bottom_wall", "elastic"}})), 1.0);
     EXPECT_EQ(cell_size_for(paper("0.999", {{"system.top_wall_height", "5000.0"}})), 1.0);
     // r -> 1: the fit's temperature is capped at the wall's, the elastic column's estimate.
