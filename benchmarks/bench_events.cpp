@@ -4,7 +4,7 @@
 //  - closed elastic boxes (g = 0, N = 5000) at area fractions 0.05, 0.2, 0.5, 0.7;
 //  - square closed boxes at area fraction 0.5 and 0.2 with N = 1e3 .. 1e6 (cost per event
 //    against N: cache effects);
-//  - the cell-size variants (numerics.cell_size = automatic, 1, 1.5, 2) and the heap queue.
+//  - the cell-size variants (numerics.cell_size = automatic, 1, 1.5, 2, 3) and the heap queue.
 // Each benchmark builds its engine, warms up (excluded from timing), then each iteration
 // advances the simulated clock by a fixed interval.
 //   bench_events --benchmark_format=json --benchmark_repetitions=5
@@ -124,7 +124,7 @@ std::vector<Case> all_cases() {
         cases.push_back({"paper_r0.996_g1e-3" + suffix, "paper_r0.996_g1e-3.toml", false,
                          "paper_r0.996_g1e-3.tsv", 20.0, 4.0, cell});
         // Fig. 4's most dilute column, r = 0.992 at g = 5e-4: clustered like r = 0.99, but
-        // twice as tall (estimate 0.08, where the rule gives 1.5).
+        // twice as tall (estimate 0.093, where the estimate alone would give 1.5).
         cases.push_back({"paper_r0.992_g5e-4" + suffix,
                          "paper_r0.992_g1e-3.toml",
                          false,

@@ -231,8 +231,8 @@ double column_mean_area_fraction(const Scene& scene, double temperature) {
 // An open column on a thermal wall is heated from below and cooled by its collisions: it
 // settles at the wall temperature times the fit of the paper's Fig. 2 (Wakou & Isobe: the
 // kinetic energy per disk 1.04 Lambda^-1.48 k_B T0; within 3% of the stationary states of
-// r = 0.99 ... 0.999 at N_z = 50 in golden_data/reproduce_paper), never above T0 (r -> 1 is
-// equilibrium at T0).
+// r = 0.99 ... 0.999 at N_z = 50, g = 1e-3 in golden_data/reproduce_paper; K depends weakly
+// on g, r = 0.992: -5% at g = 5e-4, +32% at 4e-3), never above T0 (r -> 1 is equilibrium).
 bool heated_open_column(const Scene& scene) {
     return scene.gravity > 0.0 && !scene.top_wall_height &&
            scene.bottom_wall == BottomWall::thermal;
@@ -252,7 +252,7 @@ double column_temperature(const Scene& scene) {
 // Up to this Lambda the estimate at column_temperature picks the measured fastest cells
 // (r = 0.998 and 0.999 at N_z = 50: Lambda = 2.80, 1.98); beyond, the column gathers into a
 // dense cluster that the estimate misses, whatever its height (r = 0.992, Lambda = 5.59, at
-// g = 5e-4: estimate 0.08, but cells of 1.5 sigma 17% slower than 1; benchmarks/README.md).
+// g = 5e-4: estimate 0.093, but cells of 1.5 sigma 17% slower than 1; benchmarks/README.md).
 constexpr double coarse_cells_max_inelasticity = 3.0;
 
 } // namespace

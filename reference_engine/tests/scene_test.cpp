@@ -112,7 +112,8 @@ TEST(Scene, AutomaticCellSize) {
     // Heated inelastic columns at the paper's N_z = 50, g = 1e-3: at the granular temperature
     // of the paper's fit (K = 0.378 at r = 0.999, 0.227 at 0.998) r = 0.999 is dilute enough
     // for 2 sigma and 0.998 for 1.5, each measured fastest (benchmarks/README.md, "Cells of the
-    // dilute columns"); r = 0.996 stays at 1. Not heated (elastic bottom) or closed: 1 sigma.
+    // heated inelastic columns"); r = 0.996 stays at 1. Not heated (elastic bottom) or closed: 1
+    // sigma.
     auto paper = [&](const char* restitution, const std::vector<SceneOverride>& more = {}) {
         std::vector<SceneOverride> overrides{{"system.gravity", "0.001"},
                                              {"system.restitution", restitution}};
@@ -125,10 +126,9 @@ TEST(Scene, AutomaticCellSize) {
     EXPECT_EQ(cell_size_for(paper("0.999")), 2.0);
     EXPECT_EQ(cell_size_for(paper("0.998")), 1.5);
     EXPECT_EQ(cell_size_for(paper("0.996")), 1.0);
-    // r = 0.992 at g = 5e-4 (Fig. 4): estimate 0.08, but a clustered column (Lambda = 5.6 > 3)
+    // r = 0.992 at g = 5e-4 (Fig. 4): estimate 0.093, but a clustered column (Lambda = 5.6 > 3)
     // and measured fastest at 1; r = 0.999 there is not clustered (Lambda = 2.0): 2 sigma.
-    EXPECT_LT(expected_area_fraction(paper("0.992", {{"system.gravity", "5e-4"}})),
-              automatic_cell_threshold);
+    EXPECT_NEAR(expected_area_fraction(paper("0.992", {{"system.gravity", "5e-4"}})), 0.093, 0.002);
     EXPECT_EQ(cell_size_for(paper("0.992", {{"system.gravity", "5e-4"}})), 1.0);
     EXPECT_EQ(cell_size_for(paper("0.999", {{"system.gravity", "5e-4"}})), 2.0);
     EXPECT_EQ(cell_size_for(paper("0.999", {{"system.bottom_wall", "elastic"}})), 1.0);
