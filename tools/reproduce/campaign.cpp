@@ -666,6 +666,17 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
                           events_left / measured / 3600, measured, options.threads, options.ranks);
             text << line;
         }
+        // The same from CPU time: what the threads do while they run, without the pauses and
+        // the waits for a shared core that wall time counts.
+        if (spent.cpu_timed_events > 0.0 && spent.cpu_seconds > 0.0) {
+            const double measured =
+                spent.cpu_timed_events / spent.cpu_seconds * options.threads * options.ranks;
+            std::snprintf(line, sizeof line,
+                          "left at the CPU rate so far: ~%.3g h at %.3g events/s (runs/: events "
+                          "per CPU second x %d threads x %d ranks; pauses not counted)\n",
+                          events_left / measured / 3600, measured, options.threads, options.ranks);
+            text << line;
+        }
     }
     for (const SceneNeeds& scene : needs)
         text << branch_spacing_line(options.out, scene.name, sizes);

@@ -21,10 +21,18 @@ std::string utc_now(const char* format = "%Y-%m-%dT%H:%M:%SZ") {
     return text.data();
 }
 
+// CPU time of every thread of this process so far.
+double process_cpu_seconds() {
+    timespec cpu{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+    return static_cast<double>(cpu.tv_sec) + 1e-9 * static_cast<double>(cpu.tv_nsec);
+}
+
 } // namespace
 
 RunLedger::RunLedger(const CampaignOptions& options)
-    : start_(std::chrono::steady_clock::now()), last_write_(start_) {
+    : start_(std::chrono::steady_clock::now()), last_write_(start_),
+      cpu_start_(process_cpu_seconds()) {
     std::filesystem::create_directories(options.out + "/runs");
     // The start in the name too: a folder carried to another machine (from golden_data) may
     // meet the same host name and process id again.
@@ -44,6 +52,7 @@ void RunLedger::write(std::chrono::steady_clock::time_point now, double events, 
                       bool finished) {
     last_write_ = now;
     entry_["wall_seconds"] = std::chrono::duration<double>(now - start_).count();
+    entry_["cpu_seconds"] = process_cpu_seconds() - cpu_start_;
     entry_["events"] = events;
     entry_["tasks"] = tasks;
     entry_["finished"] = finished;
@@ -60,6 +69,10 @@ LedgerTotals read_ledger(const std::string& out) {
         const auto entry = nlohmann::json::parse(in, nullptr, false);
         if (!entry.is_object()) continue;
         totals.events += entry.value("events", 0.0);
+        if (entry.contains("cpu_seconds")) {
+            totals.cpu_seconds += entry.value("cpu_seconds", 0.0);
+            totals.cpu_timed_events += entry.value("events", 0.0);
+        }
         if (entry.value("rank", 0) != 0) continue;
         totals.wall_seconds += entry.value("wall_seconds", 0.0);
         totals.thread_seconds +=

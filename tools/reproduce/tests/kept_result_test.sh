@@ -95,6 +95,16 @@ hours, rate = map(float, re.search(r"^left at the rate measured so far: ~([0-9.e
 expected = events / thread_seconds
 if abs(rate / expected - 1) > 5e-3 or abs(hours / (left / rate / 3600) - 1) > 1e-2:
     sys.exit(f"measured rate {rate} (expected {expected}), {hours} h for {left} events")
+# And per CPU second, from the entries that record CPU time (every one written by this build).
+timed = [r for r in runs if "cpu_seconds" in r]
+if len(timed) != len(runs) or not all(r["cpu_seconds"] > 0 for r in timed):
+    sys.exit("a runs/ entry without CPU seconds")
+cpu_expected = sum(r["events"] for r in timed) / sum(r["cpu_seconds"] for r in timed)
+cpu_hours, cpu_rate = map(float, re.search(
+    r"^left at the CPU rate so far: ~([0-9.e+-]+) h at ([0-9.e+-]+) events/s \(runs/: events per "
+    r"CPU second x 1 threads x 1 ranks; pauses not counted\)$", text, re.M).groups())
+if abs(cpu_rate / cpu_expected - 1) > 5e-3 or abs(cpu_hours / (left / cpu_rate / 3600) - 1) > 1e-2:
+    sys.exit(f"CPU rate {cpu_rate} (expected {cpu_expected}), {cpu_hours} h for {left} events")
 PY
 # A damaged rung counts as missing: the master is to run again from the branch state before it
 # (and the scene's branch-spacing line is left out, not the rest of the listing); the run lays
