@@ -656,27 +656,23 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
         text << line;
         // The planning rate is a guess made before any run; the ledger measured this machine.
         // Per thread (runs of other thread or rank counts, or overlapping ones, count by the
-        // threads they used), then on this invocation's threads and ranks.
-        if (spent.events > 0.0 && spent.thread_seconds > 0.0) {
-            const double measured =
-                spent.events / spent.thread_seconds * options.threads * options.ranks;
+        // threads they used), then on this invocation's threads and ranks; once from wall time,
+        // once from CPU time (what the threads do while they run, without the pauses and the
+        // waits for a shared core that wall time counts).
+        auto rate_line = [&](const char* rate, double events, double seconds, const char* per,
+                             const char* note) {
+            if (!(events > 0.0 && seconds > 0.0)) return;
+            const double measured = events / seconds * options.threads * options.ranks;
             std::snprintf(line, sizeof line,
-                          "left at the rate measured so far: ~%.3g h at %.3g events/s (runs/: "
-                          "events per thread second x %d threads x %d ranks)\n",
-                          events_left / measured / 3600, measured, options.threads, options.ranks);
+                          "left at the %s so far: ~%.3g h at %.3g events/s (runs/: events per %s "
+                          "second x %d threads x %d ranks%s)\n",
+                          rate, events_left / measured / 3600, measured, per, options.threads,
+                          options.ranks, note);
             text << line;
-        }
-        // The same from CPU time: what the threads do while they run, without the pauses and
-        // the waits for a shared core that wall time counts.
-        if (spent.cpu_timed_events > 0.0 && spent.cpu_seconds > 0.0) {
-            const double measured =
-                spent.cpu_timed_events / spent.cpu_seconds * options.threads * options.ranks;
-            std::snprintf(line, sizeof line,
-                          "left at the CPU rate so far: ~%.3g h at %.3g events/s (runs/: events "
-                          "per CPU second x %d threads x %d ranks; pauses not counted)\n",
-                          events_left / measured / 3600, measured, options.threads, options.ranks);
-            text << line;
-        }
+        };
+        rate_line("rate measured", spent.events, spent.thread_seconds, "thread", "");
+        rate_line("CPU rate", spent.cpu_timed_events, spent.cpu_seconds, "CPU",
+                  "; pauses not counted");
     }
     for (const SceneNeeds& scene : needs)
         text << branch_spacing_line(options.out, scene.name, sizes);
