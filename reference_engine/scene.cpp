@@ -252,7 +252,9 @@ double column_temperature(const Scene& scene) {
 // Up to this Lambda the estimate at column_temperature picks the measured fastest cells
 // (r = 0.998 and 0.999 at N_z = 50: Lambda = 2.80, 1.98); beyond, the column gathers into a
 // dense cluster that the estimate misses, whatever its height (r = 0.992, Lambda = 5.59, at
-// g = 5e-4: estimate 0.093, but cells of 1.5 sigma 17% slower than 1; benchmarks/README.md).
+// g = 5e-4: estimate 0.093, but cells of 1.5 sigma 17% slower than 1; r = 0.996, Lambda =
+// 3.96, at g = 5e-4 gains 6% from 1.5 but its estimate asks for 2: the cut forgoes that;
+// benchmarks/README.md).
 constexpr double coarse_cells_max_inelasticity = 3.0;
 
 } // namespace
