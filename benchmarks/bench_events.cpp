@@ -136,8 +136,14 @@ std::vector<Case> all_cases() {
                          {{"system.gravity", "5e-4"}}});
         // r = 0.996 at g = 5e-4 (Lambda 3.96, estimate 0.054): between the measured ends of
         // the rule's Lambda <= 3.
-        cases.push_back({"paper_r0.996_g5e-4" + suffix, "paper_r0.996_g1e-3.toml", false,
-                         "paper_r0.996_g5e-4.tsv", 20.0, 8.0, cell, gfdr::QueueKind::calendar,
+        cases.push_back({"paper_r0.996_g5e-4" + suffix,
+                         "paper_r0.996_g1e-3.toml",
+                         false,
+                         "paper_r0.996_g5e-4.tsv",
+                         20.0,
+                         8.0,
+                         cell,
+                         gfdr::QueueKind::calendar,
                          {{"system.gravity", "5e-4"}}});
         cases.push_back({"paper_r0.998_g1e-3" + suffix, "paper_r0.998_g1e-3.toml", false,
                          "paper_r0.998_g1e-3.tsv", 20.0, 20.0, cell});
