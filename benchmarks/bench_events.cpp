@@ -113,42 +113,26 @@ std::vector<Case> all_cases() {
     // cell 0: numerics.cell_size = 0, the automatic choice (scene.hpp, cell_size_for).
     for (const double cell : {0.0, 1.0, 1.5, 2.0, 3.0}) {
         const std::string suffix = cell == 0.0 ? "/cell:auto" : "/cell:" + number(cell);
-        // 20 time units after the start from the stationary state: any transient of the
-        // restart (fresh wall streams, events predicted afresh) is gone.
-        cases.push_back({"paper_r1_g1e-2" + suffix, "paper_r1_g1e-2.toml", false,
-                         "paper_r1_g1e-2.tsv", 20.0, 2.0, cell});
-        cases.push_back({"paper_r0.99_g1e-3" + suffix, "paper_r0.99_g1e-3.toml", false,
-                         "paper_r0.99_g1e-3.tsv", 20.0, 0.5, cell});
+        // A paper column from its stationary state (stationary/NAME.tsv), scene file `toml`
+        // with `overrides`. 20 time units after the start: any transient of the restart
+        // (fresh wall streams, events predicted afresh) is gone.
+        auto column = [&](const std::string& name, const std::string& toml, double interval,
+                          std::vector<gfdr::SceneOverride> overrides = {}) {
+            cases.push_back({name + suffix, toml, false, name + ".tsv", 20.0, interval, cell,
+                             gfdr::QueueKind::calendar, std::move(overrides)});
+        };
+        column("paper_r1_g1e-2", "paper_r1_g1e-2.toml", 2.0);
+        column("paper_r0.99_g1e-3", "paper_r0.99_g1e-3.toml", 0.5);
         // The dilute columns of Fig. 11 (r = 0.996, 0.998, 0.999: K ~ 0.13, 0.23, 0.38): with
         // cells of 1 sigma, 3.7, 8 and 14 cell crossings per collision.
-        cases.push_back({"paper_r0.996_g1e-3" + suffix, "paper_r0.996_g1e-3.toml", false,
-                         "paper_r0.996_g1e-3.tsv", 20.0, 4.0, cell});
+        column("paper_r0.996_g1e-3", "paper_r0.996_g1e-3.toml", 4.0);
+        column("paper_r0.998_g1e-3", "paper_r0.998_g1e-3.toml", 20.0);
+        column("paper_r0.999_g1e-3", "paper_r0.999_g1e-3.toml", 20.0);
         // Fig. 4's most dilute column, r = 0.992 at g = 5e-4: clustered like r = 0.99, but
-        // twice as tall (estimate 0.093, where the estimate alone would give 1.5).
-        cases.push_back({"paper_r0.992_g5e-4" + suffix,
-                         "paper_r0.992_g1e-3.toml",
-                         false,
-                         "paper_r0.992_g5e-4.tsv",
-                         20.0,
-                         2.0,
-                         cell,
-                         gfdr::QueueKind::calendar,
-                         {{"system.gravity", "5e-4"}}});
-        // r = 0.996 at g = 5e-4 (Lambda 3.96, estimate 0.054): between the measured ends of
-        // the rule's Lambda <= 3.
-        cases.push_back({"paper_r0.996_g5e-4" + suffix,
-                         "paper_r0.996_g1e-3.toml",
-                         false,
-                         "paper_r0.996_g5e-4.tsv",
-                         20.0,
-                         8.0,
-                         cell,
-                         gfdr::QueueKind::calendar,
-                         {{"system.gravity", "5e-4"}}});
-        cases.push_back({"paper_r0.998_g1e-3" + suffix, "paper_r0.998_g1e-3.toml", false,
-                         "paper_r0.998_g1e-3.tsv", 20.0, 20.0, cell});
-        cases.push_back({"paper_r0.999_g1e-3" + suffix, "paper_r0.999_g1e-3.toml", false,
-                         "paper_r0.999_g1e-3.tsv", 20.0, 20.0, cell});
+        // twice as tall (estimate 0.093, where the estimate alone would give 1.5); r = 0.996
+        // there (Lambda 3.96, estimate 0.054): between the measured ends of the Lambda <= 3 cut.
+        column("paper_r0.992_g5e-4", "paper_r0.992_g1e-3.toml", 2.0, {{"system.gravity", "5e-4"}});
+        column("paper_r0.996_g5e-4", "paper_r0.996_g1e-3.toml", 8.0, {{"system.gravity", "5e-4"}});
         for (const auto& [phi, interval] : std::vector<std::pair<const char*, double>>{
                  {"0.05", 2.0}, {"0.2", 1.0}, {"0.5", 0.2}, {"0.7", 0.05}})
             cases.push_back({std::string("box_phi") + phi + suffix,
