@@ -420,10 +420,14 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
                  vzi = disk_[i].vz;
     const double age = now_ - ti;
     const double xi_now = xi + vxi * age;
-    consider(std::max(now_, ti + fall_time(zi - 0.5, vzi, gravity_)), EventKind::bottom_wall);
-    if (scene_.top_wall_height)
-        consider(std::max(now_, ti + rise_time(top_contact_height_ - zi, vzi, gravity_)),
-                 EventKind::top_wall);
+    auto consider_walls = [&](bool bottom, bool top) {
+        if (bottom)
+            consider(std::max(now_, ti + fall_time(zi - 0.5, vzi, gravity_)),
+                     EventKind::bottom_wall);
+        if (top && scene_.top_wall_height)
+            consider(std::max(now_, ti + rise_time(top_contact_height_ - zi, vzi, gravity_)),
+                     EventKind::top_wall);
+    };
 
     Event pair{never, 0, i, EventKind::none}, runner_up{never, 0, i, EventKind::none};
     auto offer = [&](const Event& e) { // keeps the two earliest, ties to the lower partner
@@ -471,6 +475,7 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
         // A disk's own motion between predictions is bounded by `reach`, so between two
         // checks of a pair the relative x displacement stays below width/2 - sigma and only
         // the image nearest at the check can come into contact.
+        consider_walls(true, true);
         const double reach = 0.45 * (0.5 * width_ - sigma_);
         if (vxi != 0.0) consider(now_ + reach / std::fabs(vxi), EventKind::horizon);
         for (std::uint32_t j = 0; j < disk_.size(); ++j) {
@@ -483,6 +488,11 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
         const std::uint32_t column = grid_.column_of(cell), row = grid_.row_of(cell);
         const std::uint32_t columns = grid_.columns(), rows = grid_.rows();
         const double w = grid_.cell_width(), h = grid_.cell_height();
+        // A wall whose contact height is half a diameter or more beyond the row's edge is
+        // reached only after the disk has left the row, whose crossing predicts afresh: its
+        // time could never be the earliest, so it is not computed (most rows of a column).
+        consider_walls(row * h < 0.5 + 0.5 * sigma_,
+                       row + 1 == rows || (row + 1) * h > top_contact_height_ - 0.5 * sigma_);
         // Cell exits only decide cell membership, so they are computed from now.
         double offset = xi_now - column * w; // position within the column, periodic
         offset -= nearest_image(offset);

@@ -96,6 +96,15 @@ TEST(Oracle, ClosedBoxCells2) {
     expect_same_events(test::closed_box, 100.0, 2.0);
 }
 
+// The lid's contact height (14.8) below the grid's top row ([15, inf) with cells of 1, [15, inf)
+// again with 1.5): the rows that compute the top wall's time are found from its height.
+TEST(Oracle, ClosedBoxLidBelowTopRow) {
+    std::string toml = test::closed_box;
+    toml.replace(toml.find("15.7"), 4, "15.3");
+    expect_same_events(toml.c_str(), 100.0);
+    expect_same_events(toml.c_str(), 100.0, 1.5);
+}
+
 // A grid only 3 rows high: most of the column crowds into the open top row, ~13 disks a cell.
 TEST(Oracle, DenseColumnCrowdedTopRow) {
     expect_same_events(test::dense_column, 50.0, 1.0, 3.0);
