@@ -139,6 +139,11 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
     for (const auto* sums :
          {&checkpoint.profile.count, &checkpoint.profile.vx2, &checkpoint.profile.vz2})
         out.put_vector(*sums);
+    const EngineTotals start = checkpoint.run_start_totals.value_or(EngineTotals{});
+    out.put<std::uint8_t>(checkpoint.run_start_totals ? 1 : 0);
+    out.put(start.counts);
+    out.put(start.books);
+    out.put(start.gravity_impulse);
     out.put(checksum(out.bytes().data(), out.bytes().size()));
     return std::move(out.bytes());
 }
@@ -213,6 +218,14 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
     checkpoint.profile.samples = in.get<std::uint64_t>();
     for (auto* sums : {&checkpoint.profile.count, &checkpoint.profile.vx2, &checkpoint.profile.vz2})
         *sums = in.get_vector<double>(in.peek_size());
+    if (version >= 5) {
+        const bool known = in.get<std::uint8_t>() != 0;
+        EngineTotals start;
+        start.counts = in.get<EventCounts>();
+        start.books = in.get<Bookkeeping>();
+        start.gravity_impulse = in.get<double>();
+        if (known) checkpoint.run_start_totals = start;
+    }
     return checkpoint;
 }
 

@@ -7,15 +7,13 @@
 #include "observers.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace gfdr {
 
-// Version 4 adds each disk's runner-up pair; version 3 files are read with a lower bound in
-// its place (the trajectory continuing a version 4 file of the same state would take; a few
-// more full searches; the build that wrote a version 3 file continues it identically only up
-// to the next clock re-origin).
-inline constexpr std::uint32_t checkpoint_format_version = 4;
+// The format history is in docs/CHANGELOG.md.
+inline constexpr std::uint32_t checkpoint_format_version = 5;
 inline constexpr std::uint32_t oldest_readable_checkpoint_version = 3;
 
 struct Checkpoint {
@@ -28,6 +26,9 @@ struct Checkpoint {
     double run_start = 0.0;
     std::vector<SystemSample> samples;
     ProfileAccumulator::Sums profile;
+    // The engine's totals at the run's start, so that a resumed run reports the same totals of
+    // its own as an uninterrupted one (in-progress checkpoints of format 5 and later).
+    std::optional<EngineTotals> run_start_totals;
 };
 
 std::string serialize_checkpoint(const Checkpoint& checkpoint);

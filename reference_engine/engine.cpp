@@ -14,6 +14,7 @@
 #include <cassert>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace gfdr {
 namespace {
@@ -213,6 +214,14 @@ void Engine::advance(std::uint32_t i) {
 }
 
 void Engine::advance_to(double t) {
+    // A target in the past would leave the state where it is and let the caller record the
+    // present as if it were time t: an error of the caller, never to pass quietly.
+    if (t < time()) {
+        std::ostringstream message;
+        message.precision(17);
+        message << "Engine::advance_to(t = " << t << "): the engine is already at t = " << time();
+        throw std::logic_error(message.str());
+    }
     for (;;) {
         const double target = t - time_offset_; // the clock may re-origin inside the loop
         double next_global = target;

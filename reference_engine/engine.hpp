@@ -55,6 +55,13 @@ struct Bookkeeping {
     double gravity_impulse_offset = 0.0;
 };
 
+// Everything counted since time 0, at one moment: what a run's totals are differences of.
+struct EngineTotals {
+    EventCounts counts;
+    Bookkeeping books;
+    double gravity_impulse = 0.0;
+};
+
 // Centre-of-mass height and velocity, kinetic energy per disk and its parts, at one time.
 struct SystemSample {
     double time, Z, Vz, K, Kx, Kz;
@@ -103,6 +110,7 @@ class Engine {
                                  const std::vector<double>& vz, EngineOptions options = {});
 
     // Processes every event up to absolute time t (inclusive); the clock then reads t.
+    // Throws std::logic_error if t is before the engine's time.
     void advance_to(double t);
 
     double time() const { return time_offset_ + now_; }
@@ -112,6 +120,7 @@ class Engine {
     const EventCounts& counts() const { return counts_; }
     const Bookkeeping& books() const { return books_; }
     double gravity_impulse() const; // integral of -M g dt from 0 to now
+    EngineTotals totals() const { return {counts_, books_, gravity_impulse()}; }
     SystemSample sample() const;
 
     // Calls f(x, z, vx, vz) for every disk at the current time, in index order.

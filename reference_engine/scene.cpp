@@ -331,6 +331,7 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     read.number("initial", "area_fraction", scene.initial_area_fraction, 0.0, 0.7, true, false);
     if (auto path = read.text("initial", "checkpoint")) scene.initial_checkpoint = *path;
 
+    read.number("run", "equilibration", scene.equilibration, 0.0, 1e10);
     read.number("run", "duration", scene.duration, 0.0, 1e10, true, false);
     read.number("run", "sample_interval", scene.sample_interval, 0.0, 1e10, true, false);
     read.number("run", "profile_bin_width", scene.profile_bin_width, 0.0, 1e6, true, false);
@@ -399,9 +400,11 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
                   "valid range (0, run.duration = " + format_number(scene.duration) + "]");
     if (scene.gravity_step) {
         const auto& step = *scene.gravity_step;
-        if (step.time > scene.duration)
+        const double end = scene.equilibration + scene.duration;
+        if (step.time > end)
             read.fail("gravity_step.time", format_number(step.time),
-                      "valid range [0, run.duration = " + format_number(scene.duration) + "]");
+                      "valid range [0, run.equilibration + run.duration = " + format_number(end) +
+                          "]");
         if (!(scene.gravity + step.delta >= 0.0))
             read.fail("gravity_step.delta", format_number(step.delta),
                       "g + delta must stay >= 0: valid range [" + format_number(-scene.gravity) +
@@ -456,6 +459,8 @@ std::string scene_to_toml(const Scene& scene) {
                     {"profile_bin_width", scene.profile_bin_width},
                     {"seed", static_cast<std::int64_t>(scene.seed)},
                     {"realization", static_cast<std::int64_t>(scene.realization)}};
+    // Only when set: the checkpoints of scenes without it keep their bytes.
+    if (scene.equilibration > 0.0) run.insert("equilibration", scene.equilibration);
     toml::table root{{"system", system}, {"initial", initial}, {"run", run}};
     if (scene.gravity_step)
         root.insert("gravity_step", toml::table{{"time", scene.gravity_step->time},

@@ -34,7 +34,9 @@ struct Scene {
     double initial_area_fraction = 0.2; // of the band the disks are placed in (open top)
     std::string initial_checkpoint;     // empty: random positions, Maxwellian velocities
 
-    // [run]
+    // [run] A run lasts equilibration + duration from its start; its samples fall on the grid
+    // k * sample_interval (absolute time) from start + equilibration to the end.
+    double equilibration = 0.0;
     double duration = 0.0;
     double sample_interval = 1.0;
     double profile_bin_width = 1.0;

@@ -1,5 +1,6 @@
 // simulate SCENE.toml [--set table.key=value]... --out DIR [--quiet]
-// simulate --restart CHECKPOINT [--set run.duration=T] --out DIR: continue bit-identically.
+// simulate --restart CHECKPOINT [--set run.FIELD=V]... --out DIR: continue bit-identically
+// (run.duration, run.equilibration, run.sample_interval, run.profile_bin_width may change).
 // simulate ... --checkpoint-every S: an in-progress checkpoint in DIR every S wall seconds;
 // simulate --resume DIR: continue a run killed after one (the outputs equal an uninterrupted run).
 // Exit codes: 0 ok, 2 bad usage or input, 3 internal or simulation error.
@@ -51,14 +52,16 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
-    auto finish = [&](const gfdr::RunResult& run, double duration) {
+    // A stopped run names the restart that finishes it.
+    auto finish = [&](const gfdr::RunResult& run, const gfdr::Scene& scene) {
         if (!run.stopped) return 0;
-        std::fprintf(
-            stderr,
-            "simulate: stopped by signal %d at t = %.17g; continue with: simulate --restart "
-            "%s/checkpoint.bin --set run.duration=%.17g --out DIR\n",
-            static_cast<int>(stop_signal), run.end_time, out_dir.c_str(),
-            run.start_time + duration - run.end_time);
+        std::string sets;
+        for (const gfdr::SceneOverride& change : gfdr::overrides_to_finish(run, scene))
+            sets += " --set " + change.key + "=" + change.value;
+        std::fprintf(stderr,
+                     "simulate: stopped by signal %d at t = %.17g; continue with: simulate "
+                     "--restart %s/checkpoint.bin%s --out DIR\n",
+                     static_cast<int>(stop_signal), run.end_time, out_dir.c_str(), sets.c_str());
         return 128 + static_cast<int>(stop_signal);
     };
     try {
@@ -92,34 +95,23 @@ int main(int argc, char** argv) {
             const gfdr::RunResult run =
                 gfdr::run_simulation(engine, checkpoint.next_sample, quiet, control);
             gfdr::write_run_directory(out_dir, scene, run);
-            return finish(run, scene.duration);
+            return finish(run, scene);
         }
         std::vector<gfdr::SceneOverride> overrides;
         for (const auto& a : assignments) overrides.push_back(gfdr::parse_override(a));
         if (!restart_path.empty()) {
-            // The state fits only the scene it came from: a restart may change how long and how
-            // often the run records, nothing of the system, the numerics or the collapse policy.
-            for (const auto& change : overrides)
-                if (change.key != "run.duration" && change.key != "run.sample_interval" &&
-                    change.key != "run.profile_bin_width")
-                    throw gfdr::ConfigError("--restart --set " + change.key +
-                                            ": a restart can change only run.duration, "
-                                            "run.sample_interval and run.profile_bin_width");
-            gfdr::Checkpoint checkpoint = gfdr::read_checkpoint(restart_path);
-            const gfdr::Scene scene = gfdr::parse_scene(
-                checkpoint.scene_toml, restart_path + " (embedded scene)", overrides);
-            gfdr::Engine engine(scene, std::move(checkpoint.state));
+            gfdr::Continuation next =
+                gfdr::continue_from(gfdr::read_checkpoint(restart_path), restart_path, overrides);
             const gfdr::RunResult run =
-                gfdr::run_simulation(engine, checkpoint.next_sample, quiet, control);
-            gfdr::write_run_directory(out_dir, scene, run);
-            return finish(run, scene.duration);
-        } else {
-            const gfdr::Scene scene = gfdr::load_scene(scene_path, overrides);
-            gfdr::Engine engine = gfdr::make_engine(scene);
-            const gfdr::RunResult run = gfdr::run_simulation(engine, 0, quiet, control);
-            gfdr::write_run_directory(out_dir, scene, run);
-            return finish(run, scene.duration);
+                gfdr::run_simulation(next.engine, next.first_sample, quiet, control);
+            gfdr::write_run_directory(out_dir, next.scene, run);
+            return finish(run, next.scene);
         }
+        const gfdr::Scene scene = gfdr::load_scene(scene_path, overrides);
+        gfdr::Engine engine = gfdr::make_engine(scene);
+        const gfdr::RunResult run = gfdr::run_simulation(engine, 0, quiet, control);
+        gfdr::write_run_directory(out_dir, scene, run);
+        return finish(run, scene);
     } catch (const gfdr::ConfigError& error) {
         std::fprintf(stderr, "simulate: %s\n", error.what());
         return 2;
