@@ -126,7 +126,8 @@ EngineTotals difference(const EngineTotals& end, const EngineTotals& start) {
                 e.invalidated - s.invalidated,
                 e.tc_firings - s.tc_firings,
                 e.horizon - s.horizon};
-    d.books.bottom_wall_momentum = end.books.bottom_wall_momentum - start.books.bottom_wall_momentum;
+    d.books.bottom_wall_momentum =
+        end.books.bottom_wall_momentum - start.books.bottom_wall_momentum;
     d.books.bottom_wall_energy = end.books.bottom_wall_energy - start.books.bottom_wall_energy;
     d.books.top_wall_momentum = end.books.top_wall_momentum - start.books.top_wall_momentum;
     d.books.dissipated_energy = end.books.dissipated_energy - start.books.dissipated_energy;
@@ -163,8 +164,10 @@ std::string summary_text(const Scene& scene, const RunResult& run) {
                   {"Vz2", vz2 / n},
                   {"K_COMz", 0.5 * scene.particles * vz2 / n}};
     j["samples"] = rows.size();
-    j["first_sample_time"] = rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(rows.front().time);
-    j["last_sample_time"] = rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(rows.back().time);
+    j["first_sample_time"] =
+        rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(rows.front().time);
+    j["last_sample_time"] =
+        rows.empty() ? nlohmann::json(nullptr) : nlohmann::json(rows.back().time);
     j["start_time"] = run.start_time;
     j["end_time"] = run.end_time;
     j["wall_time_s"] = run.wall_seconds;
@@ -279,10 +282,10 @@ RunResult run_simulation(Engine& engine, std::uint64_t first_sample, bool quiet,
         if (control.checkpoint_every > 0 &&
             seconds_since(last_checkpoint) > control.checkpoint_every) {
             last_checkpoint = Clock::now();
-            Checkpoint checkpoint{scene_to_toml(scene),   k + 1,
-                                  engine.state(),         true,
-                                  run.start_time,         run.timeseries.rows(),
-                                  run.profile.sums(),     run.at_start};
+            Checkpoint checkpoint{scene_to_toml(scene), k + 1,
+                                  engine.state(),       true,
+                                  run.start_time,       run.timeseries.rows(),
+                                  run.profile.sums(),   run.at_start};
             control.save(checkpoint);
         }
         if (!quiet && seconds_since(last_report) > 2.0) {

@@ -94,7 +94,7 @@ struct Expected {
 // The profile and the means from the samples at `times`, computed here from the disks: an
 // engine continued from `start` is advanced to each time in turn.
 Expected independent_observables(const Scene& scene, const EngineState& start,
-                                  const std::vector<double>& times) {
+                                 const std::vector<double>& times) {
     Engine engine(scene, start);
     const double bin = scene.profile_bin_width;
     std::vector<double> count, vx2, vz2;
@@ -194,9 +194,8 @@ void check_continuation(const std::vector<SceneOverride>& overrides, const std::
               whole.counts.events);
     EXPECT_EQ(summary.at("this_run").at("counts").at("events").get<std::uint64_t>(),
               whole.counts.events - parent.state.counts.events);
-    EXPECT_EQ(
-        summary.at("this_run").at("counts").at("bottom_wall_collisions").get<std::uint64_t>(),
-        whole.counts.bottom_wall_collisions - parent.state.counts.bottom_wall_collisions);
+    EXPECT_EQ(summary.at("this_run").at("counts").at("bottom_wall_collisions").get<std::uint64_t>(),
+              whole.counts.bottom_wall_collisions - parent.state.counts.bottom_wall_collisions);
     expect_relative(summary.at("this_run").at("totals").at("gravity_impulse"),
                     -static_cast<double>(parent_scene_parsed.particles) *
                         parent_scene_parsed.gravity * (end - restart),
@@ -266,8 +265,8 @@ void expect_same_outputs(const Scene& scene, const RunResult& a, const RunResult
         EXPECT_EQ(a.timeseries.rows()[k].time, b.timeseries.rows()[k].time);
     EXPECT_EQ(serialize_checkpoint(a.final_checkpoint), serialize_checkpoint(b.final_checkpoint));
     nlohmann::json sa = summary_of(scene, a, name + "_a"), sb = summary_of(scene, b, name + "_b");
-    for (const char* key : {"means", "samples", "since_start", "this_run", "start_time",
-                            "end_time", "first_sample_time", "last_sample_time"})
+    for (const char* key : {"means", "samples", "since_start", "this_run", "start_time", "end_time",
+                            "first_sample_time", "last_sample_time"})
         EXPECT_EQ(sa.at(key), sb.at(key)) << key;
     EXPECT_EQ(a.profile.rows().size(), b.profile.rows().size());
 }
@@ -311,8 +310,8 @@ TEST(Continuation, AStoppedRunFinishedByTheRestartItNamesIsTheUninterruptedRun) 
         };
         const RunResult first = run_fresh(scene, control);
         ASSERT_TRUE(first.stopped);
-        Continuation rest = continue_from(first.final_checkpoint, "<stopped>",
-                                          overrides_to_finish(first, scene));
+        Continuation rest =
+            continue_from(first.final_checkpoint, "<stopped>", overrides_to_finish(first, scene));
         const RunResult second = run_simulation(rest.engine, rest.first_sample, true);
         std::vector<double> joined;
         for (const auto* part : {&first, &second})

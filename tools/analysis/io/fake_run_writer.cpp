@@ -101,7 +101,8 @@ void write_fake_run(const std::filesystem::path& directory, const FakeSceneSpec&
     if (with_step) scene["gravity_step"] = {{"time", step_time}, {"delta", spec.step_delta}};
     const nlohmann::json summary = {{"version", "fake_run_writer 1"},
                                     {"scene", scene},
-                                    {"counts", nlohmann::json::object()},
+                                    {"since_start", nlohmann::json::object()},
+                                    {"this_run", nlohmann::json::object()},
                                     {"means", nlohmann::json::object()}};
     write_file(directory / "summary.json", summary.dump(2) + "\n");
 }
