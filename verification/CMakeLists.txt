@@ -60,5 +60,6 @@ foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_
   set_tests_properties(golden_seed2_${case} PROPERTIES LABELS long FIXTURES_REQUIRED seed2_${case})
 endforeach()
 
-gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp LIBS gfdr_measure
+gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp ensemble_test.cpp
+  LIBS gfdr_measure
   LABELS unit)

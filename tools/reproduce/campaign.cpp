@@ -111,6 +111,27 @@ void write_checkpoint(const std::string& path, const Scene& scene, const Engine&
     write_file_atomically(path, serialize_checkpoint(checkpoint));
 }
 
+// The master scene of a scene of the campaign.
+Scene master_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed) {
+    Scene master = campaign_scene(needs, sizes, seed);
+    master.realization = master_realization;
+    return master;
+}
+
+// Branch state `group` of the scene's master, which must have been laid out under `master`:
+// a state from another scene (another version's sizes, a hand-edited folder) continued or
+// branched under this one would mix two ensembles without a word.
+EngineState read_master_state(const std::string& out, const Scene& master, const std::string& scene,
+                              int group) {
+    const std::string path = state_path(out, scene, group);
+    Checkpoint checkpoint = read_checkpoint(path);
+    if (checkpoint.scene_toml != scene_to_toml(master))
+        throw ConfigError(path + ": laid out under another scene than this campaign's master of " +
+                          scene + " (another version's sizes?): remove " +
+                          scene_folder(out, scene) + " or choose another --out");
+    return std::move(checkpoint.state);
+}
+
 // Whether branch state `state` of the scene's master and what came with it (the check for state
 // 0, the rung otherwise) are there and read back: a damaged file (its checksum fails) counts as
 // missing, so the master lays it out again from the state before it, with the same bytes.
@@ -134,8 +155,7 @@ bool branch_state_readable(const std::string& out, const std::string& scene, int
 void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const CampaignOptions& options,
                    const std::function<void(double events, double c_g)>& report) {
     std::filesystem::create_directories(scene_folder(options.out, needs.name));
-    Scene master = campaign_scene(needs, sizes, options.seed);
-    master.realization = master_realization;
+    const Scene master = master_scene(needs, sizes, options.seed);
     // Without its first branch state (a folder rebuilt from kept files) the check is run again:
     // it gives the same bytes.
     if (!branch_state_readable(options.out, needs.name, 0)) {
@@ -183,8 +203,7 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
     double rung_events = 0.0; // of the rungs run here (for the rate)
     for (int group = 1; group < sizes.groups; ++group) {
         if (branch_state_readable(options.out, needs.name, group)) continue;
-        Engine engine(master,
-                      read_checkpoint(state_path(options.out, needs.name, group - 1)).state);
+        Engine engine(master, read_master_state(options.out, master, needs.name, group - 1));
         const auto rung = record_rung(engine, sizes.ladder_spacing * time_scale,
                                       time_scale / sizes.samples_per_time_scale,
                                       master.profile_bin_width, master.width);
@@ -205,8 +224,8 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
         }
     }
     {
-        const Engine last(
-            master, read_checkpoint(state_path(options.out, needs.name, sizes.groups - 1)).state);
+        const Engine last(master,
+                          read_master_state(options.out, master, needs.name, sizes.groups - 1));
         master_time = last.time();
         master_events = static_cast<double>(last.counts().events);
     }
@@ -746,12 +765,15 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     // Branch states are read once per scene and group, by whichever thread needs one first.
     std::map<std::pair<std::string, int>, EngineState> states;
     std::mutex states_mutex;
-    auto branch_state = [&](const std::string& scene, int group) -> const EngineState& {
+    auto branch_state = [&](const SceneNeeds& scene_needs, int group) -> const EngineState& {
         std::lock_guard lock(states_mutex);
-        auto key = std::make_pair(scene, group);
+        auto key = std::make_pair(scene_needs.name, group);
         auto it = states.find(key);
         if (it == states.end())
-            it = states.emplace(key, read_checkpoint(state_path(options.out, scene, group)).state)
+            it = states
+                     .emplace(key, read_master_state(options.out,
+                                                     master_scene(scene_needs, sizes, options.seed),
+                                                     scene_needs.name, group))
                      .first;
         return it->second;
     };
@@ -785,7 +807,7 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
             realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
         plan.decorrelation = sizes.decorrelation * base.time_scale;
         plan.record = plan.scene.sample_interval * record_samples(sizes, task.kind);
-        const EngineState& state = branch_state(task.needs->name, task.index % sizes.groups);
+        const EngineState& state = branch_state(*task.needs, task.index % sizes.groups);
         const verify::Realization r = verify::run_realization(plan, state, task.index);
         write_realization(realization_path(options.out, task.needs->name, task.kind, task.index),
                           r);

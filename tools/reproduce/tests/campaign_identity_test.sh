@@ -62,6 +62,18 @@ cmp "$work/one/figures/fig10.json" "$work/mixed/figures/fig10.json"
 cmp "$work/masters/figures/fig1.json" "$work/mixed/figures/fig1.json"
 echo "masters beside the realizations of a mastered scene = run in order"
 
+# A branch state laid out under another scene (here another scene's master) is refused with one
+# line and exit 2, not branched from: the realization it would start is not written.
+cp -r "$work/one" "$work/foreign"
+cp "$work/masters/scenes/r0.992_g0.001/state_1.ckpt" "$work/foreign/scenes/r1_g0.01/state_1.ckpt"
+rm "$work/foreign/scenes/r1_g0.01/stationary_1.bin"
+status=0
+"$reproduce" "${args[@]}" --threads 2 --out "$work/foreign" 2> "$work/foreign.err" || status=$?
+[ "$status" = 2 ] && grep -q "laid out under another scene" "$work/foreign.err" &&
+  [ ! -f "$work/foreign/scenes/r1_g0.01/stationary_1.bin" ] ||
+  { echo "a foreign branch state: exit $status, $(cat "$work/foreign.err")" >&2; exit 1; }
+echo "a branch state of another scene is refused"
+
 # Only Fig. 11's remainder test reads the dg/g = 0.2 steps: with one of them missing, an interim
 # report still reduces Fig. 8 (the same r = 0.992 scene) and Fig. 11 with r = 0.992.
 "$reproduce" --scale tiny --figure 8 --figure 11 --no-plots --quiet --threads 2 --out "$work/large"
