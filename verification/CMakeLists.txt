@@ -62,3 +62,4 @@ endforeach()
 
 gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp LIBS gfdr_measure
   LABELS unit)
+gfdr_add_gtest(check_unit_tests SOURCES check_test.cpp LIBS gfdr_measure LABELS unit)

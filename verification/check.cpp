@@ -13,6 +13,11 @@ double Check::z() const {
     return (measured - expected) / sigma;
 }
 
+bool Check::finite() const {
+    return std::isfinite(measured) && std::isfinite(error) && std::isfinite(expected) &&
+           std::isfinite(systematic) && std::isfinite(threshold);
+}
+
 double z_threshold(double false_failure_rate, int checks, int dof) {
     const double tail = false_failure_rate / (2.0 * std::max(1, checks));
     return dof > 0 ? gsl_cdf_tdist_Qinv(tail, dof) : gsl_cdf_ugaussian_Qinv(tail);

@@ -18,7 +18,10 @@ struct Check {
 
     double z() const;
     bool comparison_fails() const { return !(std::abs(z()) <= threshold); }
-    bool passed() const { return power ? comparison_fails() : !comparison_fails(); }
+    // A NaN or infinity in the inputs means the measurement broke: that fails a power check
+    // too, which would otherwise pass on the comparison that cannot hold.
+    bool finite() const;
+    bool passed() const { return finite() && (power ? comparison_fails() : !comparison_fails()); }
 };
 
 // Two-sided z threshold for `checks` comparisons sharing a total false-failure rate

@@ -44,15 +44,19 @@ std::string table_text(const Table& table) {
     return text;
 }
 
+const char* verdict(const Check& c) {
+    if (!c.finite()) return "FAIL (not finite)"; // power or not
+    if (c.power) return c.passed() ? "PASS (fails as it must)" : "FAIL (no power)";
+    return c.passed() ? "PASS" : "FAIL";
+}
+
 void print_table(const CaseResult& result) {
     std::printf("%-62s %24s %12s %9s %7s  %s\n", "quantity", "measured +- error", "expected", "z",
                 "|z|max", "result");
     for (const Check& c : result.checks) {
         const std::string measured = number(c.measured) + " +- " + number(c.error);
-        const char* verdict = c.power ? (c.passed() ? "PASS (fails as it must)" : "FAIL (no power)")
-                                      : (c.passed() ? "PASS" : "FAIL");
         std::printf("%-62s %24s %12s %9.3f %7.3f  %s\n", c.quantity.c_str(), measured.c_str(),
-                    number(c.expected).c_str(), c.z(), c.threshold, verdict);
+                    number(c.expected).c_str(), c.z(), c.threshold, verdict(c));
     }
 }
 

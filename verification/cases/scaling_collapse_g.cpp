@@ -24,6 +24,12 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
     return (1 - w) * y[k - 1] + w * y[k];
 }
 
+// Whether interpolate(x, ., t) is inside the data. The comparisons skip bins outside only: a
+// NaN inside is a broken measurement and must reach the checks (which then fail).
+bool covers(const std::vector<double>& x, double t) {
+    return !x.empty() && t >= x.front() && t <= x.back();
+}
+
 struct Scaled {
     double gravity = 0.0, c = 0.0;
     std::vector<double> response_omega_hat, chi_real, chi_real_error, chi_imag, chi_imag_error,
@@ -116,6 +122,7 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
         if (w < 0.4 || w > 8.0 || k % 2) continue;
         for (const std::size_t other : {0u, 2u}) {
             const Scaled& s = scaled[other];
+            if (!covers(s.omega_hat, w)) continue;
             const double a = interpolate(s.omega_hat, s.s_hat, w),
                          ea = interpolate(s.omega_hat, s.s_hat_error, w);
             z_collapse.push_back((a - reference.s_hat[k]) /
@@ -153,20 +160,19 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
         if (w < 0.4 || k % 3) continue;
         for (const std::size_t other : {0u, 2u}) {
             const Scaled& s = scaled[other];
+            if (!covers(s.response_omega_hat, w)) continue;
             for (const auto& [value, error] :
                  {std::pair{&Scaled::chi_real, &Scaled::chi_real_error},
                   std::pair{&Scaled::chi_imag, &Scaled::chi_imag_error}}) {
                 const double a = interpolate(s.response_omega_hat, s.*value, w);
                 const double ea = interpolate(s.response_omega_hat, s.*error, w);
-                if (std::isnan(a)) continue;
                 z_chi.push_back((a - (reference.*value)[k]) /
                                 std::hypot(ea, (reference.*error)[k]));
             }
             const double b = interpolate(s.response_omega_hat, s.chi_raw, w);
             const double eb = interpolate(s.response_omega_hat, s.chi_raw_error, w);
-            if (!std::isnan(b))
-                z_chi_unscaled.push_back((b - reference.chi_raw[k]) /
-                                         std::hypot(eb, reference.chi_raw_error[k]));
+            z_chi_unscaled.push_back((b - reference.chi_raw[k]) /
+                                     std::hypot(eb, reference.chi_raw_error[k]));
         }
     }
     result.tables.push_back(chi_table);

@@ -24,12 +24,18 @@ inline MeanError mean_error(const std::vector<double>& values) {
 }
 
 // The largest |z| of `z_scores` as one check, against the threshold for that many comparisons
-// sharing `false_failure_rate` (each error estimated with `dof` degrees of freedom).
+// sharing `false_failure_rate` (each error estimated with `dof` degrees of freedom). A NaN or
+// infinite score, or none at all, fails the check, power check or not.
 inline Check worst_z_check(const std::string& quantity, const std::vector<double>& z_scores,
                            int dof, double false_failure_rate, bool power) {
     double worst = 0.0;
-    for (double z : z_scores)
-        if (!(std::fabs(z) <= std::fabs(worst))) worst = z;
+    for (double z : z_scores) {
+        if (std::isnan(z)) { // no finite score may replace it: the check must fail
+            worst = z;
+            break;
+        }
+        if (std::fabs(z) > std::fabs(worst)) worst = z;
+    }
     Check check{quantity, worst,
                 1.0,      0.0,
                 0.0,      z_threshold(false_failure_rate, static_cast<int>(z_scores.size()), dof),
