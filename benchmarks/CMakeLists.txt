@@ -3,9 +3,15 @@ target_link_libraries(bench_events PRIVATE gfdr_engine benchmark::benchmark)
 target_compile_definitions(bench_events PRIVATE GFDR_SCENE_DIR="${PROJECT_SOURCE_DIR}/reference_engine/scenes"
   GFDR_STATIONARY_DIR="${CMAKE_CURRENT_SOURCE_DIR}/stationary")
 
-# Smoke run: seconds, no timing assertion.
+# Smoke run: seconds, no timing assertion; but every named benchmark must have run and reported
+# every counter (a filter that matches nothing passes on its own).
 add_test(NAME bench_events_smoke
-  COMMAND bench_events "--benchmark_filter=^(box_phi0.05/cell:1/|box_phi0.05/cell:auto/|paper_r0.99_g1e-3/cell:2/|paper_r0.999_g1e-3/cell:auto/|box_square_phi0.5/N:1000/)" --benchmark_min_time=0.01 --benchmark_format=json)
+  COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:bench_events>
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_events_smoke.json
+          "-DBENCHMARKS=box_phi0.05/cell:1,box_phi0.05/cell:auto,paper_r0.99_g1e-3/cell:2,paper_r0.999_g1e-3/cell:auto,box_square_phi0.5/N:1000"
+          -DCOUNTERS=events_per_second,collisions_per_second,ns_per_event,events_per_collision,cell_crossings_per_collision,bytes_per_disk
+          -DARGS=--benchmark_min_time=0.01,--benchmark_format=json
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_smoke.cmake)
 set_tests_properties(bench_events_smoke PROPERTIES LABELS bench)
 include(bench_queues.cmake)
 
