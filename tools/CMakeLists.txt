@@ -13,7 +13,6 @@ set_tests_properties(golden_diff_behaviour PROPERTIES LABELS unit)
 
 # House style: every C++ file as clang-format writes it; and the check fails on a file that is not.
 add_test(NAME source_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_format.sh)
-add_test(NAME source_format_has_power
-  COMMAND bash -c "printf 'int  main( ){return 0;}\\n' > misformatted.cpp && ! bash '${PROJECT_SOURCE_DIR}/tools/check_format.sh' misformatted.cpp"
+add_test(NAME source_format_has_power COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_format_test.sh
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(source_format source_format_has_power PROPERTIES LABELS unit)

@@ -6,9 +6,11 @@ args=()
 for a in "$@"; do [ "$a" = --fix ] && args+=("$a") || args+=("$(realpath "$a")"); done
 set -- "${args[@]+"${args[@]}"}"
 cd "$(dirname "$0")/.."
+# Exit 2 (could not check), not 1 (files differ): a test that expects the check to fail must
+# not pass for want of the tool.
 if ! command -v clang-format >/dev/null; then
   echo "check_format: clang-format not found (apt-get install clang-format)" >&2
-  exit 1
+  exit 2
 fi
 if [ $# -gt 0 ] && [ "$1" != --fix ]; then
   files=("$@")
