@@ -421,13 +421,15 @@ TEST(EdgeCases, ExactlySimultaneousCollisionsHaveADefinedOutcome) {
     // outcome is fixed; energy and momentum are conserved and nothing overlaps.
     Scene scene = test::scene_from(test::closed_box);
     scene.particles = 3;
-    auto run = [&] {
+    auto run = [&](std::vector<LoggedEvent>* log) {
         Engine engine = Engine::from_positions(scene, {5.0, 8.0, 11.0}, {5.0, 5.0, 5.0},
                                                {1.0, 0.0, -1.0}, {0.0, 0.0, 0.0});
+        engine.log_events_to(log);
         engine.advance_to(10.0);
         return engine;
     };
-    const Engine a = run(), b = run();
+    std::vector<LoggedEvent> log;
+    const Engine a = run(&log), b = run(nullptr);
     double energy = 0.0, px = 0.0;
     a.for_each_disk([&](double, double, double vx, double vz) {
         energy += 0.5 * (vx * vx + vz * vz);
@@ -438,6 +440,32 @@ TEST(EdgeCases, ExactlySimultaneousCollisionsHaveADefinedOutcome) {
     EXPECT_GT(a.min_gap_all_pairs(), -1e-10);
     EXPECT_GE(a.counts().pair_collisions, 2u);
     EXPECT_EQ(a.state().vx, b.state().vx);
+
+    // By hand: both gaps (2) close at speed 1, so both contacts are at t = 2 (x = 7, 8, 9), and
+    // n = +x for each pair. With r = 1 a pair exchanges its normal velocities:
+    //   (0,1): v_n = 0 - 1 = -1, v = (0, 1, -1); then (1,2): v_n = -1 - 1 = -2, v = (0, -1, 1);
+    //   then (0,1) again, still in contact and now approaching: v_n = -1, v = (-1, 0, 1).
+    // Disks 0 and 2 then part and would meet across the periodic edge (width 20) only when
+    // 20 - 2 - 2 (t - 2) = 1, at t = 10.5: nothing else happens before t = 10.
+    const std::uint32_t pairs[3][2] = {{0, 1}, {1, 2}, {0, 1}};
+    ASSERT_EQ(log.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+        SCOPED_TRACE("event " + std::to_string(k));
+        EXPECT_EQ(log[k].kind, EventKind::pair);
+        EXPECT_EQ(log[k].first, pairs[k][0]);
+        EXPECT_EQ(log[k].second, pairs[k][1]);
+        EXPECT_NEAR(log[k].time, 2.0, 1e-12);
+    }
+    const double x_at_10[3] = {7.0 - 8.0, 8.0, 9.0 + 8.0}, vx_after[3] = {-1.0, 0.0, 1.0};
+    std::size_t i = 0;
+    a.for_each_disk([&](double x, double z, double vx, double vz) {
+        SCOPED_TRACE("disk " + std::to_string(i));
+        EXPECT_NEAR(std::remainder(x - x_at_10[i], scene.width), 0.0, 1e-12);
+        EXPECT_EQ(z, 5.0);
+        EXPECT_DOUBLE_EQ(vx, vx_after[i]);
+        EXPECT_EQ(vz, 0.0);
+        ++i;
+    });
 }
 
 } // namespace
