@@ -134,8 +134,9 @@ nlohmann::json summary_of(const Scene& scene, const RunResult& run, const std::s
     const fs::path dir = fs::temp_directory_path() / ("gfdr_continuation_" + name);
     fs::remove_all(dir);
     write_run_directory(dir.string(), scene, run);
-    std::ifstream in(dir / "summary.json");
-    return nlohmann::json::parse(in);
+    nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+    fs::remove_all(dir);
+    return summary;
 }
 
 void expect_relative(double measured, double expected, const std::string& what) {

@@ -225,6 +225,28 @@ std::string profile_table(const std::vector<RunDirectory>& runs, const std::stri
     return format_tsv_table(comments, columns);
 }
 
+// Rates of the stationary runs from their own totals (summary.json's this_run: a restart's
+// totals since t = 0 would include its equilibration), mean and standard error over the runs;
+// null unless every stationary run has them and there are at least two.
+json wall_rates(const RunSet& set) {
+    std::vector<double> collisions, injected, dissipated;
+    for (const auto& r : set.stationary) {
+        if (!r.this_run) return nullptr;
+        collisions.push_back(r.this_run->bottom_wall_collisions / r.this_run->duration);
+        injected.push_back(r.this_run->bottom_wall_energy / r.this_run->duration);
+        dissipated.push_back(r.this_run->dissipated_energy / r.this_run->duration);
+    }
+    if (collisions.size() < 2) return nullptr;
+    auto both = [](const std::vector<double>& v) {
+        const MeanAndError m = mean_and_standard_error(v);
+        return value_and_error(m.mean, m.standard_error);
+    };
+    return {{"source", "this_run of each stationary run, per unit time"},
+            {"bottom_wall_collision_rate", both(collisions)},
+            {"injected_power", both(injected)},
+            {"dissipated_power", both(dissipated)}};
+}
+
 AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
     AnalysisOutput out;
     json& summary = out.summary;
@@ -268,6 +290,7 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
     summary["kinetic_energy_mean"] = value_and_error(kinetic.mean, kinetic.standard_error);
     summary["kinetic_energy_source"] =
         set.stationary.empty() ? "pre-step samples of step runs" : "stationary runs";
+    summary["wall"] = wall_rates(set);
     summary["dimensionless"] = {{"N_z", numbers.monolayers},
                                 {"Lambda", numbers.lambda},
                                 {"X", numbers.inelasticity_number},

@@ -99,10 +99,18 @@ void write_fake_run(const std::filesystem::path& directory, const FakeSceneSpec&
         {"sample_interval", dt},       {"seed", seed},
         {"realization", realization},  {"gravity_step", nullptr}};
     if (with_step) scene["gravity_step"] = {{"time", step_time}, {"delta", spec.step_delta}};
+    // Totals of the run alone: 1000 + realization wall collisions, injected = dissipated.
+    const double duration = static_cast<double>(spec.samples - 1) * dt;
+    const auto collisions = static_cast<double>(1000 + realization);
+    const nlohmann::json this_run = {
+        {"counts", {{"bottom_wall_collisions", collisions}}},
+        {"totals", {{"bottom_wall_energy", collisions}, {"dissipated_energy", collisions}}}};
     const nlohmann::json summary = {{"version", "fake_run_writer 1"},
                                     {"scene", scene},
-                                    {"since_start", nlohmann::json::object()},
-                                    {"this_run", nlohmann::json::object()},
+                                    {"start_time", 0.0},
+                                    {"end_time", duration},
+                                    {"since_start", this_run},
+                                    {"this_run", this_run},
                                     {"means", nlohmann::json::object()}};
     write_file(directory / "summary.json", summary.dump(2) + "\n");
 }

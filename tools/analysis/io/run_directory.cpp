@@ -75,6 +75,26 @@ RunScene read_scene(const std::filesystem::path& file) {
     return s;
 }
 
+// "this_run" of summary.json, if the file has it with all the keys used (older and fake runs
+// do not); a malformed one is an error.
+std::optional<RunTotals> read_this_run(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    const json summary = json::parse(in);
+    if (!summary.contains("this_run") || !summary.at("this_run").contains("counts")) return {};
+    const json& run = summary.at("this_run");
+    RunTotals t;
+    t.duration = require_number(summary, "end_time", file, "summary") -
+                 require_number(summary, "start_time", file, "summary");
+    t.bottom_wall_collisions = require_number(require(run, "counts", file, "this_run"),
+                                              "bottom_wall_collisions", file, "this_run.counts");
+    const json& totals = require(run, "totals", file, "this_run");
+    t.bottom_wall_energy = require_number(totals, "bottom_wall_energy", file, "this_run.totals");
+    t.dissipated_energy = require_number(totals, "dissipated_energy", file, "this_run.totals");
+    if (!(t.duration > 0.0))
+        throw InputError(file.string() + ": end_time - start_time must be > 0");
+    return t;
+}
+
 } // namespace
 
 RunDirectory read_run_directory(const std::filesystem::path& directory) {
@@ -83,6 +103,7 @@ RunDirectory read_run_directory(const std::filesystem::path& directory) {
     RunDirectory run;
     run.path = directory;
     run.scene = read_scene(directory / "summary.json");
+    run.this_run = read_this_run(directory / "summary.json");
 
     constexpr std::array<std::string_view, 4> series_columns{"time", "Z", "Vz", "K"};
     const std::filesystem::path series_file = directory / "timeseries.tsv";

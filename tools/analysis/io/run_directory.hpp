@@ -37,9 +37,19 @@ struct RunTimeSeries {
     std::vector<double> kinetic_energy; // K per disk, k_B T0
 };
 
+// What summary.json's "this_run" says of the run alone (not since t = 0: a restart's run counts
+// from its own start), where it is there.
+struct RunTotals {
+    double duration = 0.0; // end_time - start_time, τ
+    double bottom_wall_collisions = 0.0;
+    double bottom_wall_energy = 0.0; // injected by the wall, k_B T0
+    double dissipated_energy = 0.0;  // lost in pair collisions, k_B T0
+};
+
 struct RunDirectory {
     std::filesystem::path path;
     RunScene scene;
+    std::optional<RunTotals> this_run;
     RunTimeSeries series;
     TsvTable profile;
 };

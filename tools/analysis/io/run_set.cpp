@@ -62,7 +62,8 @@ void check_group(const std::vector<RunDirectory>& group, const char* name) {
 } // namespace
 
 json physical_scene(const json& scene) {
-    return without(scene, {"seed", "realization", "duration", "sample_interval", "gravity_step"});
+    return without(scene, {"seed", "realization", "equilibration", "duration", "sample_interval",
+                           "gravity_step"});
 }
 
 RunSet group_runs(std::vector<RunDirectory> runs) {

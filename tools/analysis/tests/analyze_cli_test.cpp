@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -174,6 +175,23 @@ TEST_F(AnalyzeCli, RecoversTheGeneratingNumbers) {
     EXPECT_FALSE(fs::exists(out / "response.tsv"));
     EXPECT_FALSE(fs::exists(out / "fdr.tsv"));
     EXPECT_TRUE(json::parse(read_file(out / "summary.json"))["fdr"].is_null());
+}
+
+// The wall rates come from each stationary run's own totals (this_run), not from the totals
+// since t = 0: the fake runs carry 1000 + r wall collisions over 4095 intervals of 5 (r = 0..7).
+TEST_F(AnalyzeCli, WallRatesFromEachRunsOwnTotals) {
+    const fs::path out = root_ / "out_wall";
+    std::vector<std::string> args = stationary_;
+    args.insert(args.end(), {"--out", out.string(), "--no-plots", "--quiet"});
+    const CommandResult r = run(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json wall = json::parse(read_file(out / "summary.json")).at("wall");
+    const double duration = 4095 * 5.0;
+    const double error = std::sqrt(6.0 / 8.0) / duration; // sd of 0..7 is sqrt(6)
+    for (const char* rate : {"bottom_wall_collision_rate", "injected_power", "dissipated_power"}) {
+        EXPECT_NEAR(wall.at(rate).at("value").get<double>(), 1003.5 / duration, 1e-12) << rate;
+        EXPECT_NEAR(wall.at(rate).at("error").get<double>(), error, 1e-12) << rate;
+    }
 }
 
 TEST_F(AnalyzeCli, WritesPlotsOrSaysWhyNot) {
