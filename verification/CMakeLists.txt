@@ -3,7 +3,8 @@ add_library(gfdr_measure STATIC
   check.cpp
   ensemble.cpp
   progress.cpp
-  cases/fdr_measurement.cpp)
+  cases/fdr_measurement.cpp
+  cases/fdr_reduction.cpp)
 target_include_directories(gfdr_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 target_link_libraries(gfdr_measure PUBLIC gfdr_engine gfdr_analysis GSL::gsl)
 

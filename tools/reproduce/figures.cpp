@@ -3,6 +3,7 @@
 #include "errors.hpp"
 #include "fdr.hpp"
 #include "fdr_measurement.hpp"
+#include "fdr_reduction.hpp"
 #include "langevin_closed_form.hpp"
 #include "langevin_fit.hpp"
 #include "realization_file.hpp"
@@ -40,14 +41,8 @@ constexpr double agree_p = 1e-3; // a chi^2 p-value above this: consistent
 constexpr double lambda_density_inversion =
     1.06569; // Lambda_c of Bromberg et al. (paper, Sec. IV A)
 
-// A prediction of chi'' per bin with its delete-one-group jackknife.
-struct WindowedPrediction {
-    std::vector<double> value, error;
-    std::vector<std::vector<double>> replicates; // delete-one-group jackknife
-};
-struct WindowedPredictions {
-    WindowedPrediction average, plus, minus;
-};
+using verify::WindowedPrediction;
+using verify::WindowedPredictions;
 
 struct SceneData {
     SceneNeeds needs;
@@ -256,11 +251,7 @@ std::vector<std::vector<double>> sample_series(const std::vector<Realization>& r
 
 // The response grid: the spectrum's bins from its first reliable one up to omega_hat = 8.
 analysis::FrequencyGrid response_grid(const SceneData& d) {
-    const auto& spectrum = d.stationary.spectrum;
-    analysis::FrequencyGrid grid{spectrum.frequency_resolution(), spectrum.first_reliable_bin, 0};
-    const double omega_high = 8.0 / (d.c / d.scene.gravity);
-    while (grid.omega(grid.count) <= omega_high) ++grid.count;
-    return grid;
+    return verify::response_grid(d.stationary.spectrum, d.c / d.scene.gravity);
 }
 
 // chi from the step ensemble whose kinds start with `prefix` ("", "large_"; "small_": Fig. 8's,
@@ -276,16 +267,7 @@ verify::ResponseMeasurement response_of(Campaign& campaign, SceneData& d,
                                      campaign.runs(d, prefix + "minus"),
                                      s.integration * d.base.time_scale, response_grid(d),
                                      d.stationary.height_groups, campaign.groups(), !small);
-    // The +-dg average cancels the first order in dg; dg/g times the half-difference bounds the
-    // rest and joins the errors as a systematic.
-    for (std::size_t j = 0; bound_remainder && j < m.response.imag_part.size(); ++j) {
-        m.response.imag_error[j] =
-            std::hypot(m.response.imag_error[j],
-                       step * 0.5 * std::fabs(m.plus.imag_part[j] - m.minus.imag_part[j]));
-        m.response.real_error[j] =
-            std::hypot(m.response.real_error[j],
-                       step * 0.5 * std::fabs(m.plus.real_part[j] - m.minus.real_part[j]));
-    }
+    if (bound_remainder) verify::bound_step_remainder(m, step);
     return m;
 }
 
@@ -716,30 +698,8 @@ FigureOutput figure9(Campaign& campaign) {
     return f;
 }
 
-// The jackknife error of each bin from the delete-one-group replicates.
-WindowedPrediction with_jackknife_error(std::vector<double> value,
-                                        std::vector<std::vector<double>> replicates) {
-    std::vector<double> error(value.size(), 0.0), bin(replicates.size());
-    for (std::size_t j = 0; j < value.size(); ++j) {
-        for (std::size_t g = 0; g < replicates.size(); ++g) bin[g] = replicates[g][j];
-        error[j] = std::sqrt(analysis::jackknife_variance(bin));
-    }
-    return WindowedPrediction{std::move(value), std::move(error), std::move(replicates)};
-}
-
-std::vector<double> half_sum(const std::vector<double>& a, const std::vector<double>& b) {
-    std::vector<double> out(a.size());
-    for (std::size_t j = 0; j < a.size(); ++j) out[j] = 0.5 * a[j] + 0.5 * b[j];
-    return out;
-}
-
-// The chi'' the FDR predicts for the response estimators (windowed_fdr.hpp): from the stationary
-// records' autocovariance, through the window of the +dg and of the -dg estimate (lambda =
-// 1 +- dg/g stretches each in the unperturbed time), and their average as the +-dg estimate
-// averages them. Jackknife over the campaign's groups of stationary realizations (realization r
-// in group r % groups, as the stationary measurement groups them: its T_eff are per group).
-// None when the stationary records are shorter than the stretched step records (tiny test
-// campaigns).
+// The FDR's chi'' through each step ensemble's window (fdr_reduction.hpp). None when the
+// stationary records are shorter than the stretched step records (tiny test campaigns).
 std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, SceneData& d,
                                                         const analysis::FrequencyGrid& grid,
                                                         const std::string& prefix) {
@@ -747,52 +707,13 @@ std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, Scen
     const double window = campaign.sizes().integration * d.base.time_scale;
     const double record =
         static_cast<double>(campaign.runs(d, prefix + "plus").front().samples.size()) * dt;
-    const double tail = record - window;
-    const auto lags = static_cast<std::size_t>(std::ceil((1.0 + step) * record / dt)) + 1;
-    const auto records = sample_series(campaign.runs(d, "stationary"), &SystemSample::Z);
-    for (const auto& z : records)
-        if (z.size() < lags) return std::nullopt;
-    const auto& temperatures = d.stationary.effective_temperature;
-    const std::size_t groups = temperatures.size();
-    if (groups < 2 || groups > records.size())
+    try {
+        return verify::windowed_predictions(
+            sample_series(campaign.runs(d, "stationary"), &SystemSample::Z), d.stationary, dt, step,
+            window, record, grid);
+    } catch (const std::invalid_argument&) {
         throw ConfigError(d.scene.source + ": the FDR prediction needs >= 2 groups of records");
-    std::vector<std::vector<double>> group_c(groups, std::vector<double>(lags, 0.0));
-    std::vector<double> group_t(groups, 0.0), group_n(groups, 0.0);
-    for (std::size_t r = 0; r < records.size(); ++r) {
-        const auto c = analysis::mean_autocovariance({records[r]}, d.stationary.height.mean, lags);
-        for (std::size_t k = 0; k < lags; ++k) group_c[r % groups][k] += c[k];
-        group_n[r % groups] += 1.0;
     }
-    for (std::size_t g = 0; g < groups; ++g) group_t[g] = temperatures[g] * group_n[g];
-    // The predictions for the windows of +dg and -dg from all groups but `left_out`.
-    auto predict = [&](std::size_t left_out) {
-        std::vector<double> c(lags, 0.0);
-        double t = 0.0, n = 0.0;
-        for (std::size_t g = 0; g < groups; ++g) {
-            if (g == left_out) continue;
-            for (std::size_t k = 0; k < lags; ++k) c[k] += group_c[g][k];
-            t += group_t[g];
-            n += group_n[g];
-        }
-        for (double& v : c) v /= n;
-        auto for_sign = [&](double sign) {
-            const double lambda = 1.0 + sign * step;
-            return analysis::windowed_fdr_prediction(c, dt, t / n, lambda * window, lambda * tail,
-                                                     grid);
-        };
-        return std::make_pair(for_sign(1.0), for_sign(-1.0));
-    };
-    std::vector<std::vector<double>> plus, minus, average;
-    for (std::size_t g = 0; g < groups; ++g) {
-        auto [p, m] = predict(g);
-        average.push_back(half_sum(p, m));
-        plus.push_back(std::move(p));
-        minus.push_back(std::move(m));
-    }
-    auto [all_plus, all_minus] = predict(groups);
-    return WindowedPredictions{with_jackknife_error(half_sum(all_plus, all_minus), average),
-                               with_jackknife_error(all_plus, plus),
-                               with_jackknife_error(all_minus, minus)};
 }
 
 // lhs = omega S / 2 T_eff and rhs = chi'' with the band statistic over [low, high] (omega_hat);
@@ -810,58 +731,6 @@ struct FdrPanel {
     std::optional<analysis::JointTest> joint; // the matched comparison's bins, jointly
 };
 
-// chi'' minus the window-matched prediction on the bins of the matched band statistic, tested
-// jointly over the groups: the delete-one-group replicates of both sides (stationary and step
-// realizations of one index branch from the same state: one group) give their covariance
-// across bins and sides, which the band's sum of z^2 leaves out. Statistical errors only (the
-// +-dg remainder bound is not in it). None with too few groups for the bins, or replicates that
-// span fewer directions than bins.
-std::optional<analysis::JointTest> joint_fdr_test(const analysis::FdrComparison& matched,
-                                                  const verify::ResponseMeasurement& m,
-                                                  const WindowedPrediction& prediction,
-                                                  const std::vector<int>& used) {
-    const std::size_t groups = m.imag_replicates.size();
-    if (groups == 0 || groups != prediction.replicates.size()) return std::nullopt;
-    std::vector<double> difference;
-    std::vector<std::vector<double>> replicates(groups);
-    for (std::size_t j = 0; j < used.size(); ++j) {
-        if (!used[j]) continue;
-        difference.push_back(matched.rhs[j] - matched.lhs[j]);
-        for (std::size_t g = 0; g < groups; ++g)
-            replicates[g].push_back(m.imag_replicates[g][j] - prediction.replicates[g][j]);
-    }
-    if (difference.empty() || groups <= difference.size()) return std::nullopt;
-    try {
-        return analysis::hotelling_jackknife(difference, replicates);
-    } catch (const std::invalid_argument&) {
-        return std::nullopt;
-    }
-}
-
-// `fdr` with the window-matched prediction as its left side and `response` (chi'' on the same
-// grid) as its right side, scored.
-analysis::FdrComparison matched_comparison(const analysis::FdrComparison& fdr,
-                                           const analysis::FrequencyResponse& response,
-                                           const WindowedPrediction& prediction, double lhs_dof,
-                                           double rhs_dof) {
-    analysis::FdrComparison matched = fdr;
-    matched.lhs = prediction.value;
-    matched.lhs_error = prediction.error;
-    matched.rhs = response.imag_part;
-    matched.rhs_error = response.imag_error;
-    analysis::score_fdr(matched, lhs_dof, rhs_dof);
-    return matched;
-}
-
-// T_FDR / T_eff over [low, high] (omega) with the jackknife error of the prediction.
-analysis::FdrScale matched_scale(const analysis::FdrComparison& matched,
-                                 const WindowedPrediction& prediction, double low, double high,
-                                 std::size_t stride) {
-    analysis::FdrScale scale = analysis::fit_fdr_scale(matched, low, high, stride);
-    scale.error = analysis::fdr_scale_error(matched, scale, prediction.replicates);
-    return scale;
-}
-
 // "; per sign: +dg a +- e, -dg b +- e" for a claim's criterion.
 std::string per_sign_text(const std::vector<analysis::FdrScale>& per_sign) {
     if (per_sign.size() != 2) return "";
@@ -876,60 +745,42 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                    double high_hat, const std::string& prefix = "", bool bound_remainder = true) {
     const auto m = response_of(campaign, d, prefix, bound_remainder);
     const auto grid = response_grid(d);
-    const auto fdr =
-        analysis::compare_fdr(d.stationary.spectrum, d.stationary.effective_temperature, m.response,
-                              grid, m.response_error_dof);
     const double time_scale = d.c / d.scene.gravity;
-    const std::size_t stride = analysis::band_stride(
-        grid.spacing, analysis::independent_bin_stride(d.stationary.spectrum.window),
-        2.0 * M_PI / (1.1 * campaign.sizes().integration * d.base.time_scale));
-    const auto band =
-        analysis::fdr_band_statistic(fdr, low_hat / time_scale, high_hat / time_scale, stride);
+    const std::size_t stride = verify::fdr_band_stride(
+        grid, d.stationary.spectrum, campaign.sizes().integration * d.base.time_scale);
+    auto cached = d.predictions.find(prefix);
+    if (cached == d.predictions.end())
+        cached =
+            d.predictions.emplace(prefix, windowed_predictions(campaign, d, grid, prefix)).first;
+    const verify::FdrTemperature t = verify::fdr_temperature(
+        d.stationary, m, grid, cached->second, low_hat / time_scale, high_hat / time_scale, stride);
+    const auto& fdr = t.fdr;
     FdrPanel out{panel(title, "omega", "omega S / 2 T_eff, chi''",
                        json::array({series("omega S / 2 T_eff", "points", fdr.angular_frequency,
                                            fdr.lhs, fdr.lhs_error),
                                     series("chi''", "points", fdr.angular_frequency, fdr.rhs,
                                            fdr.rhs_error)})),
-                 band,
-                 std::nullopt,
-                 std::nullopt,
-                 {},
-                 std::nullopt};
-    auto cached = d.predictions.find(prefix);
-    if (cached == d.predictions.end())
-        cached =
-            d.predictions.emplace(prefix, windowed_predictions(campaign, d, grid, prefix)).first;
-    const auto& predictions = cached->second;
-    if (!predictions) return out;
-    const double low = low_hat / time_scale, high = high_hat / time_scale;
-    const double lhs_dof = static_cast<double>(d.stationary.effective_temperature.size()) - 1.0;
-    const auto matched =
-        matched_comparison(fdr, m.response, predictions->average, lhs_dof, m.response_error_dof);
-    std::vector<int> used;
-    out.matched = analysis::fdr_band_statistic(matched, low, high, stride, &used);
-    out.joint = joint_fdr_test(matched, m, predictions->average, used);
+                 t.band,
+                 t.matched_band,
+                 t.scale,
+                 t.per_sign,
+                 t.joint};
+    if (!t.matched) return out;
     if (out.joint)
         out.panel["joint_test"] = {{"t_square", out.joint->t_square},
                                    {"points", out.joint->points},
                                    {"groups", out.joint->groups},
                                    {"p_value", out.joint->p_value}};
-    out.scale = matched_scale(matched, predictions->average, low, high, stride);
-    json t_fdr{{"ratio", out.scale->ratio}, {"error", out.scale->error}};
-    for (const double sign : {1.0, -1.0}) {
-        const auto& own = sign > 0.0 ? predictions->plus : predictions->minus;
-        const auto& response = sign > 0.0 ? m.plus : m.minus;
-        const double own_rhs_dof = static_cast<double>(response.realizations) - 1.0;
-        out.per_sign.push_back(matched_scale(
-            matched_comparison(fdr, response, own, lhs_dof, own_rhs_dof), own, low, high, stride));
-        t_fdr[sign > 0.0 ? "plus" : "minus"] = {{"ratio", out.per_sign.back().ratio},
-                                                {"error", out.per_sign.back().error}};
-    }
     // T_FDR / T_eff over [low_hat, high_hat], from the +-dg average and from each sign alone.
-    out.panel["t_fdr_over_t_eff"] = t_fdr;
+    out.panel["t_fdr_over_t_eff"] = {
+        {"ratio", out.scale->ratio},
+        {"error", out.scale->error},
+        {"plus", {{"ratio", out.per_sign[0].ratio}, {"error", out.per_sign[0].error}}},
+        {"minus", {{"ratio", out.per_sign[1].ratio}, {"error", out.per_sign[1].error}}}};
     out.panel["t_fdr_band"] = {low_hat, high_hat};
     out.panel["series"].push_back(series("FDR through the response window", "line",
-                                         matched.angular_frequency, matched.lhs,
-                                         matched.lhs_error));
+                                         t.matched->angular_frequency, t.matched->lhs,
+                                         t.matched->lhs_error));
     return out;
 }
 
