@@ -11,12 +11,14 @@ add_library(gfdr_analysis STATIC
   src/spectrum.cpp
   src/statistics.cpp
   src/step_response.cpp
+  src/two_bath_closed_form.cpp
+  src/two_bath_synthetic.cpp
   src/velocity_distribution.cpp
   src/windowed_fdr.cpp
 )
 target_include_directories(gfdr_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # FFTW and GSL are implementation details: private, so users of the headers never see them.
-target_link_libraries(gfdr_analysis PRIVATE PkgConfig::FFTW3 GSL::gsl)
+target_link_libraries(gfdr_analysis PRIVATE PkgConfig::FFTW3 GSL::gsl Eigen3::Eigen)
 
 # Reading and writing run directories and tables (not pure: kept out of gfdr_analysis).
 add_library(gfdr_analysis_io STATIC
@@ -41,6 +43,8 @@ target_link_libraries(make_fake_runs PRIVATE gfdr_analysis_io CLI11::CLI11)
 gfdr_add_gtest(analysis_closed_form_test SOURCES tests/closed_form_test.cpp
                LIBS gfdr_analysis GSL::gsl LABELS unit)
 gfdr_add_gtest(analysis_synthetic_test SOURCES tests/synthetic_test.cpp
+               LIBS gfdr_analysis LABELS unit)
+gfdr_add_gtest(analysis_two_bath_test SOURCES tests/two_bath_test.cpp
                LIBS gfdr_analysis LABELS unit)
 gfdr_add_gtest(analysis_fourier_test SOURCES tests/fourier_test.cpp
                LIBS gfdr_analysis LABELS unit)
