@@ -63,3 +63,8 @@ endforeach()
 
 gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp LIBS gfdr_measure
   LABELS unit)
+
+# Known answers of the FDR chain (fdr_reduction.hpp) on synthetic two-bath campaigns.
+gfdr_add_gtest(fdr_known_answer_test
+  SOURCES cases/fdr_reduction_test.cpp cases/synthetic_campaign.cpp
+  LIBS gfdr_measure LABELS unit)
