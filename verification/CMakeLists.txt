@@ -68,3 +68,8 @@ gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp LIBS gf
 gfdr_add_gtest(fdr_known_answer_test
   SOURCES cases/fdr_reduction_test.cpp cases/synthetic_campaign.cpp
   LIBS gfdr_measure LABELS unit)
+# The same chain over many seeds: its bias and the calibration of its errors (label
+# calibration, ~3 min on one core; excluded from the default test preset).
+gfdr_add_gtest(fdr_chain_calibration_test
+  SOURCES cases/fdr_reduction_calibration_test.cpp cases/synthetic_campaign.cpp
+  LIBS gfdr_measure LABELS calibration)
