@@ -3,7 +3,8 @@ add_library(gfdr_measure STATIC
   check.cpp
   ensemble.cpp
   progress.cpp
-  cases/fdr_measurement.cpp)
+  cases/fdr_measurement.cpp
+  cases/fdr_reduction.cpp)
 target_include_directories(gfdr_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 target_link_libraries(gfdr_measure PUBLIC gfdr_engine gfdr_analysis GSL::gsl)
 
@@ -64,3 +65,13 @@ gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp ensembl
   LIBS gfdr_measure
   LABELS unit)
 gfdr_add_gtest(check_unit_tests SOURCES check_test.cpp LIBS gfdr_measure LABELS unit)
+
+# Known answers of the FDR chain (fdr_reduction.hpp) on synthetic two-bath campaigns.
+gfdr_add_gtest(fdr_known_answer_test
+  SOURCES cases/fdr_reduction_test.cpp cases/synthetic_campaign.cpp
+  LIBS gfdr_measure LABELS unit)
+# The same chain over many seeds: its bias and the calibration of its errors (label
+# calibration, ~3 min on one core; excluded from the default test preset).
+gfdr_add_gtest(fdr_chain_calibration_test
+  SOURCES cases/fdr_reduction_calibration_test.cpp cases/synthetic_campaign.cpp
+  LIBS gfdr_measure LABELS calibration)
