@@ -3,6 +3,7 @@
 // next to ours). Exit codes: 0 done, 2 bad input, 3 internal error.
 #include "atomic_file.hpp"
 #include "campaign.hpp"
+#include "dirty_tree.hpp"
 #include "errors.hpp"
 #include "figures.hpp"
 #include "realization_file.hpp"
@@ -98,14 +99,21 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
            << " step realizations per sign). Disagreements here may be finite-size or statistical; "
               "the paper "
               "scale decides.\n\n";
-    std::string versions = version_string();
+    std::vector<std::string> written_by{version_string()};
     if (std::ifstream in(options.out + "/versions.json"); in) {
         const auto list = nlohmann::json::parse(in, nullptr, false);
         if (list.is_array() && !list.empty()) {
-            versions.clear();
-            for (const auto& v : list)
-                versions += (versions.empty() ? "" : ", ") + v.get<std::string>();
+            written_by.clear();
+            for (const auto& v : list) written_by.push_back(v.get<std::string>());
         }
+    }
+    std::string versions;
+    for (const std::string& v : written_by) versions += (versions.empty() ? "" : ", ") + v;
+    if (const auto dirty = dirty_versions(written_by); !dirty.empty()) {
+        md << "**Uncommitted code wrote part of these results:** version(s)";
+        for (const std::string& v : dirty) md << " " << v;
+        md << " (allowed with --allow-dirty). Their numbers are to be rerun from a committed "
+              "version.\n\n";
     }
     md << "Seed " << options.seed << ", written by version(s) " << versions
        << ". Errors are standard errors from the spread over " << s.groups
@@ -357,7 +365,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     app.add_option("--threads", options.threads, "OpenMP threads per process")
         ->check(CLI::Range(1, 1024));
     app.add_option("--seed", options.seed, "seed of every stream");
-    bool no_plots = false, keep_earlier = false, status = false;
+    bool no_plots = false, keep_earlier = false, status = false, allow_dirty = false;
     app.add_flag("--quiet", options.quiet, "no progress on stderr");
     app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
     app.add_flag("--report-only", options.report_only,
@@ -367,6 +375,9 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
                  "with --report-only: a requested figure that cannot be reduced keeps the "
                  "figN.json and claims an earlier reduction wrote into the folder (REPORT.md "
                  "names it)");
+    app.add_flag("--allow-dirty", allow_dirty,
+                 "let a build with uncommitted changes write into a paper-scale campaign "
+                 "(REPORT.md names its version)");
     app.add_flag("--status", status,
                  "run nothing: print what is done and what is left of the campaign in --out, "
                  "per scene, with the events left and the hours they take at the planning rate "
@@ -399,6 +410,9 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
             return 2;
         }
     }
+    if (!status)
+        if (const auto refusal = dirty_tree_refusal(options.scale, version_string(), allow_dirty))
+            throw ConfigError(*refusal);
     if (status) {
         if (options.report_only || keep_earlier)
             throw ConfigError("--status: not with --report-only or --keep-earlier");
