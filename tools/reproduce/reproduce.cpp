@@ -110,10 +110,11 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
     std::string versions;
     for (const std::string& v : written_by) versions += (versions.empty() ? "" : ", ") + v;
     if (const auto dirty = dirty_versions(written_by); !dirty.empty()) {
-        md << "**Uncommitted code wrote part of these results:** version(s)";
+        md << "**Uncommitted code wrote part of this folder:** version(s)";
         for (const std::string& v : dirty) md << " " << v;
-        md << " (allowed with --allow-dirty). Their numbers are to be rerun from a committed "
-              "version.\n\n";
+        md << ". Realization files do not record their version, so the results these touched "
+              "cannot be told apart: they are to be rerun from a committed version (a build "
+              "with uncommitted changes needs --allow-dirty to write here).\n\n";
     }
     md << "Seed " << options.seed << ", written by version(s) " << versions
        << ". Errors are standard errors from the spread over " << s.groups
