@@ -16,3 +16,9 @@ add_test(NAME source_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_forma
 add_test(NAME source_format_has_power COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_format_test.sh
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(source_format source_format_has_power PROPERTIES LABELS unit)
+
+add_test(NAME version_flag
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/version_flag_test.sh $<TARGET_FILE:simulate>
+          $<TARGET_FILE:verify> $<TARGET_FILE:reproduce>
+          ${PROJECT_SOURCE_DIR}/reference_engine/scenes/r1_small.toml)
+set_tests_properties(version_flag PROPERTIES LABELS unit)

@@ -7,6 +7,7 @@
 #include "atomic_file.hpp"
 #include "checkpoint.hpp"
 #include "errors.hpp"
+#include "run_info.hpp"
 #include "simulation.hpp"
 
 #include <CLI/CLI.hpp>
@@ -42,10 +43,14 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_option("--out", out_dir, "output folder (default: the --resume folder)");
     app.add_flag("--quiet", quiet, "no progress on stderr");
+    app.set_version_flag("--version", gfdr::version_string(),
+                         "the version every output of this build carries");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& help) {
         return app.exit(help);
+    } catch (const CLI::CallForVersion& version) {
+        return app.exit(version);
     } catch (const CLI::ParseError& error) {
         std::fprintf(stderr, "simulate: %s (see --help)\n", error.what());
         return 2;

@@ -77,12 +77,16 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1024));
     app.add_option("--out", out_dir, "output folder (default verify_output/CASE)");
     app.add_flag("--quiet", quiet, "no progress on stderr");
+    app.set_version_flag("--version", gfdr::version_string(),
+                         "the version every output of this build carries");
     app.add_flag("--update", update,
                  "write the outputs to golden_data/CASE (quick scale, default seed)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& help) {
         return app.exit(help);
+    } catch (const CLI::CallForVersion& version) {
+        return app.exit(version);
     } catch (const CLI::ParseError& error) {
         std::fprintf(stderr, "verify: %s (see --help)\n", error.what());
         return 2;

@@ -368,6 +368,8 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     app.add_option("--seed", options.seed, "seed of every stream");
     bool no_plots = false, keep_earlier = false, status = false, allow_dirty = false;
     app.add_flag("--quiet", options.quiet, "no progress on stderr");
+    app.set_version_flag("--version", gfdr::version_string(),
+                         "the version every output of this build carries");
     app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
     app.add_flag("--report-only", options.report_only,
                  "run nothing: reduce the realizations present (an interim report; figures with "
