@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,11 +19,15 @@
 namespace gfdr {
 namespace {
 
+// The shortest text that reads back to the same double: a value as the user wrote it (0.95,
+// not 0.94999999999999996), in fixed notation unless very large or small.
 std::string format_number(double value) {
-    std::ostringstream out;
-    out.precision(17);
-    out << value;
-    return out.str();
+    char text[64];
+    const double size = std::fabs(value);
+    const auto format = (size == 0.0 || (size >= 1e-4 && size < 1e15)) ? std::chars_format::fixed
+                                                                       : std::chars_format::general;
+    const auto end = std::to_chars(text, text + sizeof text, value, format).ptr;
+    return std::string(text, end);
 }
 
 std::string describe(const toml::node& node) {
