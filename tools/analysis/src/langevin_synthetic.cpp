@@ -1,8 +1,7 @@
 #include "langevin_synthetic.hpp"
+#include "gaussian_stream.hpp"
 
 #include <gsl/gsl_integration.h>
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,23 +11,6 @@
 namespace gfdr::analysis {
 
 namespace {
-
-// Owns a gsl_rng (Mersenne twister) and hands out standard normal deviates.
-class GaussianStream {
-  public:
-    explicit GaussianStream(std::uint64_t seed) : rng_(gsl_rng_alloc(gsl_rng_mt19937)) {
-        if (!rng_) throw std::bad_alloc();
-        // mt19937 takes 32 bits of seed; fold the upper half in rather than dropping it.
-        gsl_rng_set(rng_.get(), static_cast<unsigned long>((seed ^ (seed >> 32)) & 0xffffffffu));
-    }
-    double next() { return gsl_ran_gaussian_ziggurat(rng_.get(), 1.0); }
-
-  private:
-    struct Free {
-        void operator()(gsl_rng* r) const { gsl_rng_free(r); }
-    };
-    std::unique_ptr<gsl_rng, Free> rng_;
-};
 
 // Owns a fixed Gauss–Legendre table.
 class GaussLegendreTable {

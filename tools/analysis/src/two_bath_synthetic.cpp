@@ -1,9 +1,8 @@
 #include "two_bath_synthetic.hpp"
+#include "gaussian_stream.hpp"
 
 #include "two_bath_matrices.hpp"
 
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
@@ -12,23 +11,6 @@
 
 namespace gfdr::analysis {
 namespace {
-
-// Owns a gsl_rng (Mersenne twister) and hands out standard normal deviates, seeded as
-// langevin_synthetic's stream is.
-class GaussianStream {
-  public:
-    explicit GaussianStream(std::uint64_t seed) : rng_(gsl_rng_alloc(gsl_rng_mt19937)) {
-        if (!rng_) throw std::bad_alloc();
-        gsl_rng_set(rng_.get(), static_cast<unsigned long>((seed ^ (seed >> 32)) & 0xffffffffu));
-    }
-    double next() { return gsl_ran_gaussian_ziggurat(rng_.get(), 1.0); }
-
-  private:
-    struct Free {
-        void operator()(gsl_rng* r) const { gsl_rng_free(r); }
-    };
-    std::unique_ptr<gsl_rng, Free> rng_;
-};
 
 // R with R Rᵀ = S for a symmetric positive semidefinite S: V diag(√λ) from its eigenvalues
 // (λ < 0 from roundoff set to 0). Unlike Cholesky it does not fail where the position noise
