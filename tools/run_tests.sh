@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, configures, builds, runs the default tests
-# (everything but the on-demand labels soak and long), then CI's sanitizer job (the unit tests
+# (everything but the on-demand labels soak, long and calibration), then CI's sanitizer job (the unit tests
 # under ASan+UBSan) and the bounded fuzz job. GFDR_QUICK=1 runs the release tests only.
 set -euo pipefail
 cd "$(dirname "$0")/.."

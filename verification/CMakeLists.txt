@@ -64,3 +64,18 @@ gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp ensembl
   LIBS gfdr_measure
   LABELS unit)
 gfdr_add_gtest(check_unit_tests SOURCES check_test.cpp LIBS gfdr_measure LABELS unit)
+
+# Calibration (calibrate.py): how often each check fails over many seeds against its design.
+# The summarizer on a synthetic folder with known answers (label unit); the calibration itself
+# on demand (label calibration, hours: ctest --test-dir build/release -L calibration), with
+# its summary in the build folder (copy it to verification/ to publish it). verify by path, not
+# $<TARGET_FILE>: tools/run_sanitizers.sh builds every target named so in a file with unit tests.
+set(GFDR_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the verification scripts")
+add_test(NAME calibrate_summarizer COMMAND ${GFDR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_test.py)
+set_tests_properties(calibrate_summarizer PROPERTIES LABELS unit)
+add_test(NAME calibration
+  COMMAND ${GFDR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibrate.py --verify ${CMAKE_CURRENT_BINARY_DIR}/verify
+          --cases all --seeds 100 --threads 2 --out ${CMAKE_BINARY_DIR}/calibration
+          --markdown ${CMAKE_BINARY_DIR}/calibration/CALIBRATION.md
+          --json ${CMAKE_BINARY_DIR}/calibration/calibration.json --fail-on-violations)
+set_tests_properties(calibration PROPERTIES LABELS calibration RUN_SERIAL TRUE TIMEOUT 172800)
