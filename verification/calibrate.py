@@ -466,6 +466,17 @@ def summarize_check(name, entries):
         zs = [abs(row["z"]) for _, _, row in entries if math.isfinite(row["z"])]
         result["min_abs_z"] = min(zs) if zs else None
         result["threshold_plus_3"] = result["threshold_max"] + 3.0
+        # The chance of not firing, from a normal fitted to the seeds' z (an extrapolation
+        # into the tail: a rough figure, not a measurement).
+        zstats = sample_stats([row["z"] for _, _, row in entries if math.isfinite(row["z"])])
+        result["z_mean"], result["z_sd"] = zstats["mean"], zstats["sd"]
+        if zstats["sd"]:
+            mu, sd = abs(zstats["mean"]), zstats["sd"]
+            threshold = sum(row["threshold"] for _, _, row in entries) / n
+            result["miss_rate_normal_fit"] = (t_sf((-threshold - mu) / sd, None) -
+                                              t_sf((threshold - mu) / sd, None))
+        else:
+            result["miss_rate_normal_fit"] = None
         if failures:
             result["violations"].append("did not fire in %d of %d seeds" % (failures, n))
         elif zs and min(zs) < result["threshold_plus_3"]:
@@ -646,6 +657,8 @@ def markdown(summary):
         "than %g standard errors from its expectation (sqrt(dof/(dof-2)) for a Student-t "
         "error)." % (summary["flag_rules"]["binomial_p_below"], summary["flag_rules"]["sigmas"],
                      summary["flag_rules"]["sigmas"]),
+        "* Power margin: the smallest |z| over the seeds against threshold + 3, and the chance "
+        "of not firing from a normal fitted to the seeds' z (an extrapolation, a rough figure).",
         "* Pull = (measured - expected) / error per seed. A check with a systematic allowance "
         "(added in quadrature to the error in its z) may have a mean pull up to "
         "systematic / error. For a worst-of-n check the pull is the signed extreme of its n "
@@ -672,7 +685,7 @@ def markdown(summary):
                 if case["internal_errors"] else ""),
             "",
             "| check | kind | failures / seeds | 95% interval | design rate (tail) | "
-            "pull mean | pull sd (expected) | systematic | min abs z / threshold + 3 | flags |",
+            "pull mean | pull sd (expected) | systematic | power: min abs z / threshold + 3 | flags |",
             "|---|---|---|---|---|---|---|---|---|---|",
         ]
         for c in case["checks"]:
@@ -688,8 +701,9 @@ def markdown(summary):
                                              fmt(c["pull_sd_expected"]))
             systematic = ("yes (%s error)" % fmt(c["systematic_over_error"]) if c["systematic"]
                           else "no")
-            margin = ("%s / %s" % (fmt(c["min_abs_z"]), fmt(c["threshold_plus_3"]))
-                      if c["power"] else "")
+            margin = ("%s / %s (miss rate, normal fit: %s)" % (
+                fmt(c["min_abs_z"]), fmt(c["threshold_plus_3"]),
+                fmt(c["miss_rate_normal_fit"], 2)) if c["power"] else "")
             design = "%s (%s)" % (fmt(c["design_rate"]), c["design_method"])
             if c["power"]:
                 design = "(%s)" % c["design_method"]

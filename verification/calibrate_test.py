@@ -227,6 +227,11 @@ class Summarizer(unittest.TestCase):
         self.assertAlmostEqual(e["min_abs_z"], T_A + 1.0, delta=1e-8)
         self.assertEqual(len(e["flags"]), 1)
         self.assertIn("thin power margin", e["flags"][0])
+        # z of E: T_A + 1 + i, i = 0 .. 39: mean T_A + 20.5, sd sqrt((40^2 - 1) / 12 40 / 39)
+        sd = math.sqrt((40 ** 2 - 1) / 12 * 40 / 39)
+        self.assertAlmostEqual(e["z_sd"], sd, delta=1e-7)
+        miss = 0.5 * math.erfc(20.5 / sd / math.sqrt(2)) - 0.5 * math.erfc((2 * T_A + 20.5) / sd / math.sqrt(2))
+        self.assertAlmostEqual(e["miss_rate_normal_fit"] / miss, 1.0, delta=1e-6)
         self.assertEqual(e["violations"], [])
 
     def test_markdown(self):
