@@ -124,6 +124,9 @@ def run_seed(verify, out, case, seed, threads, scale):
             shutil.rmtree(tmp, ignore_errors=True)
             raise
     wall = time.monotonic() - start
+    if rc < 0 or rc >= 128:  # killed by a signal (Ctrl-C reaches verify too): not a result
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise Interrupted("verify --seed %d ended by a signal (exit code %d)" % (seed, rc))
     if rc not in (0, 1, 3):
         with open(os.path.join(tmp, "stderr.txt")) as handle:
             err = handle.read().strip()
@@ -587,7 +590,7 @@ def summarize(directory):
     present = sorted(d for d in os.listdir(directory)
                      if os.path.isdir(os.path.join(directory, d)) and not d.startswith("."))
     cases = []
-    for case in (cases_known or present):
+    for case in (cases_known or []) + [c for c in present if c not in (cases_known or [])]:
         if case in present:
             seeds = load_case(os.path.join(directory, case))
             if seeds:
