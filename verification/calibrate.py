@@ -354,6 +354,12 @@ def identify_design(threshold, scores, max_dof=2000):
     return best
 
 
+def fitted_tail(mean, sd, threshold, dof):
+    """P(|X| > threshold) for X = mean + s T_dof, s such that X has standard deviation sd."""
+    scale = sd / math.sqrt(dof / (dof - 2.0)) if dof is not None and dof > 2 else sd
+    return (t_sf((threshold - mean) / scale, dof) + t_sf((threshold + mean) / scale, dof))
+
+
 def sample_stats(values):
     """Mean, its standard error, sd, and the sd's standard error (from the sample kurtosis,
     so heavy tails widen it)."""
@@ -465,21 +471,24 @@ def summarize_check(name, entries):
         "threshold_max": max(row["threshold"] for _, _, row in entries),
         "violations": [], "flags": [],
     }
+    # Rate of |z| > threshold extrapolated from the seeds' z: z = mu + s T_dof with mu and s fitted
+    # (s from the sd of z over that of a t_dof); the design rate when mu = 0 and s = 1. For a
+    # power check one minus it: the chance of not firing. A rough figure, not a measurement,
+    # and none for the extreme of many scores (not t-distributed) of an ordinary check.
+    finite_z = [(row["z"], seed) for seed, _, row in entries if math.isfinite(row["z"])]
+    zstats = sample_stats([z for z, _ in finite_z])
+    result["z_mean"], result["z_sd"] = zstats["mean"], zstats["sd"]
+    result["tail_rate_fit"] = None
+    if zstats["sd"] and (power or not worst_of):
+        threshold = sum(row["threshold"] for _, _, row in entries) / n
+        tail = fitted_tail(zstats["mean"], zstats["sd"], threshold, dof)
+        result["tail_rate_fit"] = 1.0 - tail if power else tail
     if power:
-        zs = [abs(row["z"]) for _, _, row in entries if math.isfinite(row["z"])]
-        result["min_abs_z"] = min(zs) if zs else None
+        result["min_abs_z"] = min(abs(z) for z, _ in finite_z) if finite_z else None
+        result["min_abs_z_seed"] = (min(finite_z, key=lambda v: abs(v[0]))[1] if finite_z
+                                    else None)
         result["threshold_plus_3"] = result["threshold_max"] + 3.0
-        # The chance of not firing, from a normal fitted to the seeds' z (an extrapolation
-        # into the tail: a rough figure, not a measurement).
-        zstats = sample_stats([row["z"] for _, _, row in entries if math.isfinite(row["z"])])
-        result["z_mean"], result["z_sd"] = zstats["mean"], zstats["sd"]
-        if zstats["sd"]:
-            mu, sd = abs(zstats["mean"]), zstats["sd"]
-            threshold = sum(row["threshold"] for _, _, row in entries) / n
-            result["miss_rate_normal_fit"] = (t_sf((-threshold - mu) / sd, None) -
-                                              t_sf((threshold - mu) / sd, None))
-        else:
-            result["miss_rate_normal_fit"] = None
+        zs = [abs(z) for z, _ in finite_z]
         if failures:
             result["violations"].append("did not fire in %d of %d seeds" % (failures, n))
         elif zs and min(zs) < result["threshold_plus_3"]:
@@ -515,8 +524,9 @@ def summarize_check(name, entries):
             covered = abs(stats["mean"]) <= allowance + FLAG_SIGMAS * stats["mean_se"]
             result["flags"].append("mean pull %.3f +- %.3f away from 0 (%s)" % (
                 stats["mean"], stats["mean_se"],
-                "within the systematic allowance %.2f error" % allowance if covered else
-                "beyond the systematic allowance %.2f error" % allowance if allowance else
+                ("systematic allowance %.2f error: %s, excess %.2f +- %.2f" % (
+                    allowance, "within 3 standard errors" if covered else "beyond it",
+                    abs(stats["mean"]) - allowance, stats["mean_se"])) if allowance else
                 "no systematic allowance"))
         if (not power and stats["sd_se"] and
                 abs(stats["sd"] - sd_expected) > FLAG_SIGMAS * stats["sd_se"]):
@@ -649,7 +659,10 @@ def markdown(summary):
         "* Seeds first_seed + 100 i (i = 0 .. N-1): the cases key sub-ensembles by seed + k "
         "(k <= 11) and 2 seed (+1), so consecutive seeds would share random keys.",
         "* Failures: an ordinary check that did not pass; a power check that did not fire (did "
-        "not reject its wrong expectation). 95% intervals: Clopper-Pearson.",
+        "not reject its wrong expectation). 95% intervals: Clopper-Pearson. With no failure in "
+        "N seeds the upper bound is about 3.7 / N: a rate of 1e-3 per case is beyond direct "
+        "measurement at hundreds of seeds, so the counts catch gross miscalibration and the "
+        "pulls and fitted rates carry the rest.",
         "* Design rate: the two-sided tail at the check's threshold, 2 Q(T) per score, times "
         "the number of scores for a worst-of-n check (Bonferroni). The degrees of freedom are "
         "decoded from the threshold (the dof at which the rate is 1e-3 / k for an integer k, "
@@ -660,8 +673,11 @@ def markdown(summary):
         "than %g standard errors from its expectation (sqrt(dof/(dof-2)) for a Student-t "
         "error)." % (summary["flag_rules"]["binomial_p_below"], summary["flag_rules"]["sigmas"],
                      summary["flag_rules"]["sigmas"]),
-        "* Power margin: the smallest |z| over the seeds against threshold + 3, and the chance "
-        "of not firing from a normal fitted to the seeds' z (an extrapolation, a rough figure).",
+        "* Power margin: the smallest |z| over the seeds against threshold + 3.",
+        "* Fitted rate: the rate of failing (a power check: of not firing) extrapolated from the "
+        "seeds' z, fitted as z = mu + s t_dof (mean and sd of z over the seeds); with mu = 0, "
+        "s = 1 it is the design rate. A rough figure where no seed fails, not a measurement; "
+        "none for an ordinary worst-of-n check.",
         "* Pull = (measured - expected) / error per seed. A check with a systematic allowance "
         "(added in quadrature to the error in its z) may have a mean pull up to "
         "systematic / error. For a worst-of-n check the pull is the signed extreme of its n "
@@ -673,7 +689,7 @@ def markdown(summary):
         out += ["## `%s`" % case["case"], ""]
         out += [
             "verify version %s, %s scale, --threads %s; %d seeds: %s; wall time %s "
-            "(%.1f s per seed)." % (", ".join(case["versions"]), "/".join(case["scale"]),
+            "(%.1f s per seed, as timed by the harness: it includes the machine's load)." % (", ".join(case["versions"]), "/".join(case["scale"]),
                                     "/".join(str(t) for t in case["threads"]),
                                     case["seed_count"], describe_seeds(case["seeds"]),
                                     hms(case["wall_time_total_s"]),
@@ -688,8 +704,9 @@ def markdown(summary):
                 if case["internal_errors"] else ""),
             "",
             "| check | kind | failures / seeds | 95% interval | design rate (tail) | "
-            "pull mean | pull sd (expected) | systematic | power: min abs z / threshold + 3 | flags |",
-            "|---|---|---|---|---|---|---|---|---|---|",
+            "fitted rate | pull mean | pull sd (expected) | systematic | "
+            "power: min abs z (seed) / threshold + 3 | flags |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for c in case["checks"]:
             kind = "power" if c["power"] else "ordinary"
@@ -704,16 +721,16 @@ def markdown(summary):
                                              fmt(c["pull_sd_expected"]))
             systematic = ("yes (%s error)" % fmt(c["systematic_over_error"]) if c["systematic"]
                           else "no")
-            margin = ("%s / %s (miss rate, normal fit: %s)" % (
-                fmt(c["min_abs_z"]), fmt(c["threshold_plus_3"]),
-                fmt(c["miss_rate_normal_fit"], 2)) if c["power"] else "")
+            margin = ("%s (seed %s) / %s" % (fmt(c["min_abs_z"]), c["min_abs_z_seed"],
+                                             fmt(c["threshold_plus_3"])) if c["power"] else "")
             design = "%s (%s)" % (fmt(c["design_rate"]), c["design_method"])
             if c["power"]:
                 design = "(%s)" % c["design_method"]
             flags = "; ".join(mark(f, c).replace("|", "\\|") for f in c["flags"])
-            out.append("| %s | %s | %d / %d | %s-%s | %s | %s | %s | %s | %s | %s |" % (
+            out.append("| %s | %s | %d / %d | %s-%s | %s | %s | %s | %s | %s | %s | %s |" % (
                 c["name"].replace("|", "\\|"), kind, c["failures"], c["seeds"],
-                fmt(c["failure_ci95"][0]), fmt(c["failure_ci95"][1]), design, pull_mean,
+                fmt(c["failure_ci95"][0]), fmt(c["failure_ci95"][1]), design,
+                fmt(c["tail_rate_fit"], 2), pull_mean,
                 pull_sd, systematic, margin, flags))
         out.append("")
         if case["flags"]:

@@ -173,6 +173,14 @@ class Summarizer(unittest.TestCase):
         self.assertEqual(list(self.checks), ["A: ordinary", "B: with a systematic",
                                              "C: worst | bins", "POWER D", "POWER E"])
 
+    def test_fitted_rate(self):  # z of a calibrated t_23 check: the design rate
+        self.assertAlmostEqual(calibrate.fitted_tail(0.0, math.sqrt(23 / 21), T_A, 23) / 2.5e-4,
+                               1.0, delta=1e-7)
+        a = self.checks["A: ordinary"]
+        m, sd = mean_sd([a_pull(i) for i in range(N)])
+        self.assertAlmostEqual(a["tail_rate_fit"],
+                               calibrate.fitted_tail(m, sd, T_A, 23), delta=1e-12)
+
     def test_ordinary(self):
         a = self.checks["A: ordinary"]
         self.assertEqual((a["seeds"], a["failures"]), (N, 3))
@@ -202,7 +210,8 @@ class Summarizer(unittest.TestCase):
         self.assertAlmostEqual(b["pull_sd"], sd, delta=1e-7)
         self.assertEqual(len(b["flags"]), 2)
         self.assertEqual(b["violations"], [])  # pulls are warnings
-        self.assertIn("beyond the systematic allowance 0.50 error", b["flags"][0])
+        self.assertIn("systematic allowance 0.50 error: beyond it, excess 1.50 +- 0.16",
+                      b["flags"][0])
         self.assertIn("errors overestimated", b["flags"][1])
 
     def test_worst_of(self):
@@ -230,8 +239,12 @@ class Summarizer(unittest.TestCase):
         # z of E: T_A + 1 + i, i = 0 .. 39: mean T_A + 20.5, sd sqrt((40^2 - 1) / 12 40 / 39)
         sd = math.sqrt((40 ** 2 - 1) / 12 * 40 / 39)
         self.assertAlmostEqual(e["z_sd"], sd, delta=1e-7)
-        miss = 0.5 * math.erfc(20.5 / sd / math.sqrt(2)) - 0.5 * math.erfc((2 * T_A + 20.5) / sd / math.sqrt(2))
-        self.assertAlmostEqual(e["miss_rate_normal_fit"] / miss, 1.0, delta=1e-6)
+        scale = sd / math.sqrt(23 / 21)
+        miss = 1 - calibrate.t_sf(-20.5 / scale, 23) - calibrate.t_sf((2 * T_A + 20.5) / scale, 23)
+        self.assertAlmostEqual(e["tail_rate_fit"] / miss, 1.0, delta=1e-6)
+        self.assertEqual(e["min_abs_z_seed"], 1)
+        self.assertEqual(d["min_abs_z_seed"], 1 + 100 * min(D_MISS))
+        self.assertIsNone(self.checks["C: worst | bins"]["tail_rate_fit"])
         self.assertEqual(e["violations"], [])
 
     def test_markdown(self):
@@ -244,7 +257,7 @@ class Summarizer(unittest.TestCase):
         self.assertIn("**VIOLATION: did not fire in 2 of 40 seeds**", self.markdown)
         for line in self.markdown.splitlines():  # every table row has its 10 cells
             if line.startswith("| A") or line.startswith("| POWER"):
-                self.assertEqual(line.replace("\\|", "").count("|"), 11, line)
+                self.assertEqual(line.replace("\\|", "").count("|"), 12, line)
 
 
 FAKE_VERIFY = r'''#!/usr/bin/python3
