@@ -3,7 +3,8 @@
 check fails against the false-failure rate its threshold was designed for.
 
 Run:        calibrate.py --verify PATH --cases all|NAME[,NAME] --seeds N [--first-seed S]
-                         --out DIR [--threads T] [--markdown F --json F [--fail-on-violations]]
+                         --out DIR [--threads T] [--dry-run]
+                         [--markdown F --json F [--fail-on-violations]]
 Summarize:  calibrate.py --summarize DIR --markdown F --json F [--fail-on-violations]
 
 Seed i (i = 0 .. N-1) is first_seed + 100 i: the cases key their sub-ensembles by seed + k
@@ -25,7 +26,9 @@ import sys
 import time
 
 SEED_STRIDE = 100
-# Seconds per seed at --threads 1, quick scale, when DIR holds no measurement of the case yet.
+# Seconds per seed at --threads 1, quick scale, when DIR holds no measurement of the case yet:
+# boltzmann_profile and equipartition_r1 measured on an idle 2-core machine (11 s, 13-20 s),
+# the others guessed from the README's 2-core times. Measured times replace them.
 ESTIMATED_SECONDS = {
     "boltzmann_profile": 11.0,
     "equipartition_r1": 20.0,
@@ -179,6 +182,21 @@ def command_run(args):
     if args.seeds < 1:
         sys.exit("calibrate: --seeds must be >= 1")
     seeds = seed_list(args.seeds, args.first_seed)
+    todo, speed = [], {}
+    log("plan (%s scale, --threads %d, seeds %s):" % (args.scale, args.threads,
+                                                       describe_seeds(seeds)))
+    total = 0.0
+    for case in cases:
+        missing = [s for s in seeds if not is_complete(args.out, case, s)]
+        seconds, how = per_seed_seconds(args.out, case, args.threads)
+        speed[case] = seconds
+        total += seconds * len(missing)
+        log("  %-22s %4d seeds to run (%d done) x %6.1f s (%s) = %s" % (
+            case, len(missing), len(seeds) - len(missing), seconds, how,
+            hms(seconds * len(missing))))
+    log("  total %s" % hms(total))
+    if args.dry_run:
+        return 0
     os.makedirs(args.out, exist_ok=True)
     lock = open(os.path.join(args.out, ".lock"), "w")
     try:
@@ -197,19 +215,6 @@ def command_run(args):
                       "seed_rule": "first_seed + %d i" % SEED_STRIDE}
     write_json_atomically(plan_path, plan)
 
-    todo, speed = [], {}
-    log("plan (%s scale, --threads %d, seeds %s):" % (args.scale, args.threads,
-                                                       describe_seeds(seeds)))
-    total = 0.0
-    for case in cases:
-        missing = [s for s in seeds if not is_complete(args.out, case, s)]
-        seconds, how = per_seed_seconds(args.out, case, args.threads)
-        speed[case] = seconds
-        total += seconds * len(missing)
-        log("  %-22s %4d seeds to run (%d done) x %6.1f s (%s) = %s" % (
-            case, len(missing), len(seeds) - len(missing), seconds, how,
-            hms(seconds * len(missing))))
-    log("  total %s" % hms(total))
     # Seed by seed across the cases, so an interrupted run leaves every case with seeds.
     todo = [(case, s) for s in seeds for case in cases if not is_complete(args.out, case, s)]
 
@@ -790,6 +795,7 @@ def main(argv=None):
     parser.add_argument("--out", help="calibration folder (one subfolder per case and seed)")
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--scale", default="quick", choices=["quick", "full"])
+    parser.add_argument("--dry-run", action="store_true", help="print the planned cost, run nothing")
     parser.add_argument("--summarize", metavar="DIR", help="summarize DIR, run nothing")
     parser.add_argument("--markdown", help="write the summary as Markdown here")
     parser.add_argument("--json", help="write the summary as JSON here")

@@ -324,6 +324,11 @@ class Runner(unittest.TestCase):
         return sorted(os.listdir(os.path.join(self.out, "fake_a")))
 
     def test_runs_skips_and_resumes(self):
+        rc, err = self.run_calibrate("--seeds", "3", "--dry-run")
+        self.assertEqual(rc, 0, err)
+        self.assertIn("3 seeds to run (0 done) x  120.0 s (estimated) = 0:06:00", err)
+        self.assertEqual(self.invocations(), [])
+        self.assertFalse(os.path.exists(self.out))  # a dry run writes nothing
         rc, err = self.run_calibrate("--seeds", "3")
         self.assertEqual(rc, 0, err)
         self.assertIn("3 seeds to run (0 done)", err)
@@ -336,7 +341,8 @@ class Runner(unittest.TestCase):
         rc, err = self.run_calibrate("--seeds", "4", "--markdown",
                                      os.path.join(self.tmp.name, "C.md"))
         self.assertEqual(rc, 0, err)
-        self.assertIn("1 seeds to run (3 done)", err)
+        self.assertIn("1 seeds to run (3 done) x    0.", err)  # measured over the 3 done
+        self.assertIn("(measured over 3)", err)
         self.assertEqual(self.invocations(), [1, 101, 201, 301])
         self.assertEqual(self.folders(), ["seed_1", "seed_101", "seed_201", "seed_301"])
         with open(os.path.join(self.out, "plan.json")) as handle:
