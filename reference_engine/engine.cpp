@@ -1,8 +1,11 @@
-// The event loop. Invariants (checked in debug builds):
-//  - every scheduled event time is >= now (kernels never return a time in the past);
+// The event loop. Invariants:
+//  - every scheduled event time is >= now (kernels never return a time in the past; asserted
+//    in debug builds);
 //  - each disk has exactly one queue entry, its pending event; a pair event is valid while
 //    the partner's velocity counter is unchanged; every velocity change bumps the counter;
-//  - no two disks overlap by more than overlap_tolerance (roundoff only).
+//  - no two disks overlap, nor a disk a wall, by more than initial_overlap_tolerance
+//    (roundoff only): checked on every initial state (place()), and along runs by the engine
+//    and soak tests.
 #include "engine.hpp"
 
 #include "errors.hpp"
@@ -18,6 +21,10 @@
 
 namespace gfdr {
 namespace {
+
+// How far a given initial state may overlap (disk on disk, disk beyond a wall), in sigma:
+// roundoff only.
+constexpr double initial_overlap_tolerance = 1e-10;
 
 // Relative clocks are re-origined when they pass this, keeping ~1e-13 absolute precision in
 // event times over runs of 1e7 time units and more.
@@ -133,15 +140,17 @@ void Engine::place(const std::vector<double>& x, const std::vector<double>& z,
         cell_[i] = grid_.locate(disk_[i].x, disk_[i].z);
     }
     const double gap = min_gap_neighbours();
-    if (gap < -1e-10) {
+    if (gap < -initial_overlap_tolerance) {
         std::ostringstream message;
         message << scene_.source << ": initial state: disks overlap by " << -gap
-                << " sigma: valid range: no overlap beyond 1e-10 sigma";
+                << " sigma: valid range: no overlap beyond " << initial_overlap_tolerance
+                << " sigma";
         throw ConfigError(message.str());
     }
     for (std::size_t i = 0; i < n; ++i) {
-        const bool below = disk_[i].z < 0.5 - 1e-10;
-        const bool above = scene_.top_wall_height && disk_[i].z > top_contact_height_ + 1e-10;
+        const bool below = disk_[i].z < 0.5 - initial_overlap_tolerance;
+        const bool above =
+            scene_.top_wall_height && disk_[i].z > top_contact_height_ + initial_overlap_tolerance;
         if (below || above || !std::isfinite(disk_[i].x) || !std::isfinite(disk_[i].z) ||
             !std::isfinite(disk_[i].vx) || !std::isfinite(disk_[i].vz)) {
             std::ostringstream message;

@@ -67,7 +67,7 @@ inline double linear_exit_time(double position, double v, double low, double hig
 // Velocity change of disk i in a collision of smooth equal-mass disks with normal restitution
 // r: dv_i = (1+r)/2 (dv.n) n with n = dr/|dr| pointing from i to j; disk j gets -dv_i.
 // Tangential velocities are unchanged, momentum is conserved, and the kinetic energy lost is
-// (1-r^2)/4 m (dv.n)^2. Returns false (no change) if the disks are not approaching.
+// (1-r^2)/4 m (dv.n)^2. Returns zeros (no change) if the disks are not approaching.
 struct ImpulseResult {
     double dvx_i, dvz_i, normal_speed;
 };

@@ -52,9 +52,11 @@ std::uint64_t first_grid_point_at_or_after(double from, double interval);
 std::uint64_t first_grid_point_after(std::uint64_t last_index, double last_interval,
                                      double interval);
 
-// Runs the engine from its time to start + equilibration + duration, visiting the grid points
-// k >= first_sample (and not before the engine's time) and recording those of the run's
-// window. Progress (simulated time, events/s, ETA) goes to stderr unless quiet.
+// Runs the engine from its time to the run's end, start + run.equilibration + run.duration
+// (start: the engine's time, or with control.resume the start of the run it resumes), visiting
+// the grid points k >= first_sample (and not before the engine's time) and recording those of
+// the run's window (the rule above). `control` may stop it, save in-progress checkpoints or
+// resume one. Progress (simulated time, events/s, ETA) goes to stderr unless quiet.
 RunResult run_simulation(Engine& engine, std::uint64_t first_sample, bool quiet,
                          const RunControl& control = {});
 
