@@ -147,7 +147,7 @@ std::vector<Case> all_cases() {
     }
     // The closed box at the mean density of the paper's r = 0.99 column in its stationary
     // state: the area fraction of the 1-sigma layer each disk is in, averaged over the disks,
-    // 0.340 (README). Issue 5: the column may be at most 1.5x slower per collision than this.
+    // 0.340 (benchmarks/README.md). Target: the column at most 1.5x slower per collision than it.
     cases.push_back({"box_phi0.34/cell:1", closed_box(5000, 0.34, 100.0), true, "", 20.0, 0.3});
     cases.push_back({"box_phi0.5/cell:1/queue:heap", "box_phi0.5.toml", false, "", 20.0, 0.2, 1.0,
                      gfdr::QueueKind::heap});

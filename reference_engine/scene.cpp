@@ -228,11 +228,11 @@ double column_mean_area_fraction(const Scene& scene, double temperature) {
     return wall_fraction - integral / wall_pressure;
 }
 
-// An open column on a thermal wall is heated from below and cooled by its collisions: it
-// settles at the wall temperature times the fit of the paper's Fig. 2 (Wakou & Isobe: the
-// kinetic energy per disk 1.04 Lambda^-1.48 k_B T0; within 3% of the stationary states of
-// r = 0.99 ... 0.999 at N_z = 50, g = 1e-3 in golden_data/reproduce_paper; K depends weakly
-// on g, r = 0.992: -5% at g = 5e-4, +32% at 4e-3), never above T0 (r -> 1 is equilibrium).
+// An open column on a thermal wall is heated from below and cooled by its collisions. Its
+// granular temperature is estimated as the wall temperature times the fit of the paper's
+// Fig. 2 (Wakou & Isobe: kinetic energy per disk 1.04 Lambda^-1.48 k_B T0, fitted at
+// g = 1e-3; K depends weakly on g), never above T0 (r -> 1 is equilibrium). The estimate only
+// chooses cells (cell_size_for); a wrong one costs speed, never correctness.
 bool heated_open_column(const Scene& scene) {
     return scene.gravity > 0.0 && !scene.top_wall_height &&
            scene.bottom_wall == BottomWall::thermal;
@@ -249,12 +249,11 @@ double column_temperature(const Scene& scene) {
     return scene.wall_temperature *
            std::min(1.0, 1.04 * std::pow(inelasticity_parameter(scene), -1.48));
 }
-// Up to this Lambda the estimate at column_temperature picks the measured fastest cells
-// (r = 0.998 and 0.999 at N_z = 50: Lambda = 2.80, 1.98); beyond, the column gathers into a
-// dense cluster that the estimate misses, whatever its height (r = 0.992, Lambda = 5.59, at
-// g = 5e-4: estimate 0.093, but cells of 1.5 sigma 17% slower than 1; r = 0.996, Lambda =
-// 3.96, at g = 5e-4 gains 6% from 1.5 but its estimate asks for 2: the cut forgoes that;
-// benchmarks/README.md).
+// Up to this Lambda a heated column's cells follow its estimated area fraction (at
+// column_temperature); beyond it the column gathers into a dense cluster that the estimate
+// misses, whatever its height, and keeps cells of 1 sigma. bench_events measures the rule on
+// columns either side of the cut (paper_r0.999_g1e-3, paper_r0.998_g1e-3: Lambda 1.98, 2.80;
+// paper_r0.996_g5e-4: 3.96; paper_r0.992_g5e-4: 5.59); docs/performance.md.
 constexpr double coarse_cells_max_inelasticity = 3.0;
 
 } // namespace

@@ -84,8 +84,8 @@ double initial_band_top(const Scene& scene);
 // of the paper's fit (scene.cpp). Inelastic columns cluster, so are denser than this.
 double expected_area_fraction(const Scene& scene);
 
-// The cell edge the engine uses: numerics.cell_size, or when it is 0 the measured fastest
-// (benchmarks/README.md) by the expected area fraction: 2 sigma below
+// The cell edge the engine uses: numerics.cell_size, or when it is 0 the size bench_events
+// measures fastest (docs/performance.md) by the expected area fraction: 2 sigma below
 // automatic_coarse_cell_threshold, 1.5 sigma below automatic_cell_threshold (each only where
 // 4 such cells fit across), else 1 sigma; always 1 sigma for an inelastic scene that is not
 // an open column on a thermal wall (it cools and packs without bound) or that clusters

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# clang-tidy (issue 7) over the engine, reference_engine/*.cpp and the engine headers they
+# clang-tidy over the engine, reference_engine/*.cpp and the engine headers they
 # include, with the checked-in .clang-tidy (every finding is an error), using the compile
 # commands of the release build (configured first if it has not been yet; nothing is built).
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fuzz job (issue 7): builds the libFuzzer targets of the scene and checkpoint readers with
+# The fuzz job: builds the libFuzzer targets of the scene and checkpoint readers with
 # clang (-DGFDR_FUZZ=ON, ASan+UBSan) in build/fuzz and runs the CTest tests fuzz_scene and
 # fuzz_checkpoint (label fuzz), each for a bounded time on a copy of reference_engine/fuzz/corpus.
 # A crash leaves its input in build/fuzz/reference_engine/fuzz/{scene,checkpoint}/artifacts/.

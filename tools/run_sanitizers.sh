@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer job (issue 7): the unit tests (CTest label `unit`) built with the `dev` preset
+# The sanitizer job: the unit tests (CTest label `unit`) built with the `dev` preset
 # (Debug, -fsanitize=address,undefined -fno-sanitize-recover=all) and run under a wall-time
 # budget. Only the targets the unit tests need are built: every gfdr_add_gtest(... LABELS unit)
 # and every program a unit test runs ($<TARGET_FILE:...>), read from the CMake files, so that a

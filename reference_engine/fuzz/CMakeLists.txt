@@ -1,4 +1,4 @@
-# Fuzz targets (issue 7): libFuzzer harnesses for the scene and checkpoint readers, built only
+# Fuzz targets: libFuzzer harnesses for the scene and checkpoint readers, built only
 # with clang and -DGFDR_FUZZ=ON (CXX=clang++); without it this file defines nothing else.
 #
 # The engine sources each harness needs are compiled into it (gfdr_engine itself is not built

@@ -1,4 +1,4 @@
-// libFuzzer target for the checkpoint reader (issue 7): deserialize_checkpoint may only ever
+// libFuzzer target for the checkpoint reader: deserialize_checkpoint may only ever
 // throw ConfigError, and a checkpoint it accepts must survive serialize -> deserialize with every
 // array and field bit-identical. Any other exception escapes; a broken round trip aborts.
 // Fields are compared one by one where that names the culprit, and the two serialisations are

@@ -1,4 +1,4 @@
-// libFuzzer target for the scene reader (issue 7): parse_scene may only ever throw ConfigError.
+// libFuzzer target for the scene reader: parse_scene may only ever throw ConfigError.
 // Any other exception escapes (libFuzzer reports it as a crash), and so does a scene that
 // scene_to_toml does not write back to the same Scene (scene.hpp promises that round trip).
 //

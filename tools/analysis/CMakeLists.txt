@@ -1,4 +1,4 @@
-# Analysis layer (issue 3): pure estimators on arrays (gfdr_analysis), the run-directory reader
+# Analysis layer: pure estimators on arrays (gfdr_analysis), the run-directory reader
 # and table writer (gfdr_analysis_io), the `analyze` program, and a fake-run generator.
 # Works stand-alone (-DGFDR_ANALYSIS_ONLY=ON) and from tools/CMakeLists.txt.
 

@@ -78,9 +78,8 @@ Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::u
 // only what the other requested figures need of it (nothing for Fig. 11 alone).
 std::string fig11_result_path(const std::string& out, const std::string& scene);
 // Bumped when the Fig. 11 reduction changes what it computes: results kept by an older one are
-// then reduced again (or, without their realizations, left pending). 2: the joint test over
-// the groups (2026-12-18); 3: its step replicates refit the control variates and take Z_bar
-// without their group (2026-12-18).
+// then reduced again (or, without their realizations, left pending). The formats are listed in
+// docs/CHANGELOG.md.
 inline constexpr int fig11_result_format = 3;
 // The scene's kept result, or nullopt if there is none or it was reduced in another format or
 // from other ensemble sizes than Fig. 11 now needs; throws ConfigError if it is malformed or

@@ -81,7 +81,7 @@ double lambda_of(double restitution, double monolayers);
 double guessed_kinetic_energy(double restitution, double monolayers);
 
 // Events of one disk per c/g: cell crossings over its flight l = 2K/g (1.1 per sigma, measured)
-// plus ~80 collisions (N_z = 50 columns, preview runs of 2026-12-15).
+// plus ~80 collisions (measured on the N_z = 50 preview columns).
 double guessed_events_per_time_scale(double restitution, double gravity, double monolayers);
 
 } // namespace gfdr::reproduce

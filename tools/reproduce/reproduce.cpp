@@ -33,9 +33,9 @@
 namespace gfdr::reproduce {
 namespace {
 
-// Events per second per thread, two threads on 2 cores: 3.5e6 on the N = 500 preview columns
-// (2026-12-15), 2.2e6 on the N = 5000 paper columns at g = 1e-3, whose state no longer fits the
-// cache (2026-12-17; a later machine of the same kind). For estimates before a run measures it.
+// The planning rate in events per second per thread, for estimates before a campaign's runs/
+// measure it: two threads on a 2-core machine, on the N = 500 preview columns and on the
+// N = 5000 paper columns at g = 1e-3 (slower: their state does not fit the cache).
 double events_per_thread_second(CampaignScale scale) {
     return scale == CampaignScale::paper ? 2.2e6 : 3.5e6;
 }
@@ -243,8 +243,8 @@ void write_timings(const CampaignOptions& options, const CampaignTotals& totals,
 }
 
 // The folder's figures/figN.json from an earlier reduction, as written then, with its claims
-// (figN.json holds them since 2026-12-17; for older files they come from the earlier
-// claims.json); nullopt if there is none.
+// (held in figN.json; for a figN.json without them, from the folder's claims.json:
+// docs/CHANGELOG.md); nullopt if there is none.
 std::optional<FigureOutput> earlier_figure(const CampaignOptions& options, int figure) {
     const std::string folder = options.out + "/figures/";
     const std::string path = folder + "fig" + std::to_string(figure) + ".json";

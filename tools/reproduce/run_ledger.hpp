@@ -34,7 +34,7 @@ class RunLedger {
 // The runs/ entries of a campaign folder, summed: wall seconds (rank 0's), thread seconds (rank
 // 0's wall seconds x its threads x ranks), events (all ranks'), runs (rank 0's) and how many of
 // those did not finish; CPU seconds and the events of the entries that record them (all ranks';
-// entries written before 2026-12-21 have none).
+// entries of older builds may have none: docs/CHANGELOG.md).
 struct LedgerTotals {
     double wall_seconds = 0.0, thread_seconds = 0.0, events = 0.0;
     double cpu_seconds = 0.0, cpu_timed_events = 0.0;

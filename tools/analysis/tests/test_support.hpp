@@ -3,7 +3,7 @@
 //
 // Statistical thresholds: every statistical assertion is allowed a false-failure probability of
 // kFalseFailureRate = 1e-3 at its fixed seed (a χ² passes if p ≥ 1e-3; a single z-score passes
-// if |z| ≤ 3.29, the two-sided normal quantile; the fits use the issue's |z| ≤ 3, i.e. 2.7e-3).
+// if |z| ≤ 3.29, the two-sided normal quantile; the fits use |z| ≤ 3, i.e. 2.7e-3).
 // Each such test is paired with a power check: the same statistic applied to a wrong hypothesis
 // must give p < 1e-3 (or |z| beyond the threshold).
 #pragma once
