@@ -78,8 +78,8 @@ TEST(Scene, CellSizeZeroOrAtLeastOneDisk) {
                  {{"numerics.cell_size", "\"big\""}});
 }
 
-// The automatic cell size (numerics.cell_size = 0, the default) follows the rule measured in
-// benchmarks/README.md; explicit sizes are kept.
+// The automatic cell size (numerics.cell_size = 0, the default) follows the rule of
+// docs/performance.md, measured by bench_events; explicit sizes are kept.
 TEST(Scene, AutomaticCellSize) {
     auto parse = [](const std::string& text, std::vector<SceneOverride> overrides = {}) {
         return parse_scene(text, "auto.toml", overrides);
@@ -111,8 +111,8 @@ TEST(Scene, AutomaticCellSize) {
         1.0);
     // Heated inelastic columns at the paper's N_z = 50, g = 1e-3: at the granular temperature
     // of the paper's fit (K = 0.378 at r = 0.999, 0.227 at 0.998) r = 0.999 is dilute enough
-    // for 2 sigma and 0.998 for 1.5, each measured fastest (benchmarks/README.md, "Cells of the
-    // heated inelastic columns"); r = 0.996 stays at 1. Not heated (elastic bottom) or closed: 1
+    // for 2 sigma and 0.998 for 1.5, each measured fastest (bench_events, docs/performance.md,
+    // "The automatic cell size"); r = 0.996 stays at 1. Not heated (elastic bottom) or closed: 1
     // sigma.
     auto paper = [&](const char* restitution, const std::vector<SceneOverride>& more = {}) {
         std::vector<SceneOverride> overrides{{"system.gravity", "0.001"},
