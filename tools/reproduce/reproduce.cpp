@@ -407,6 +407,13 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     if (std::filesystem::exists(stamp_path)) {
         std::ifstream in(stamp_path);
         const auto existing = nlohmann::json::parse(in, nullptr, false);
+        // A value that did not parse compares neither equal nor unequal: test it first.
+        if (existing.is_discarded()) {
+            std::cerr << "reproduce: " << stamp_path
+                      << ": not a campaign stamp (not valid JSON); repair it or choose another "
+                         "--out\n";
+            return 2;
+        }
         if (existing != stamp) {
             std::cerr << "reproduce: " << stamp_path << " holds a campaign with " << existing.dump()
                       << "; --scale/--seed must match it (or choose another --out)\n";
