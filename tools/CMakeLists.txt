@@ -17,8 +17,10 @@ add_test(NAME source_format_has_power COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/t
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(source_format source_format_has_power PROPERTIES LABELS unit)
 
+# Label programs, and the programs by path: the sanitizer job builds (in Debug with ASan) every
+# $<TARGET_FILE> named in a file with unit tests, and verify and reproduce are not unit-tested.
 add_test(NAME version_flag
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/version_flag_test.sh $<TARGET_FILE:simulate>
-          $<TARGET_FILE:verify> $<TARGET_FILE:reproduce>
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/version_flag_test.sh ${CMAKE_BINARY_DIR}/tools/simulate
+          ${CMAKE_BINARY_DIR}/verification/verify ${CMAKE_BINARY_DIR}/tools/reproduce/reproduce
           ${PROJECT_SOURCE_DIR}/reference_engine/scenes/r1_small.toml)
-set_tests_properties(version_flag PROPERTIES LABELS unit)
+set_tests_properties(version_flag PROPERTIES LABELS programs)

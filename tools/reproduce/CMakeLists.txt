@@ -20,5 +20,5 @@ add_test(NAME reproduce_kept_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kept_result_test.sh $<TARGET_FILE:reproduce>
           $<$<BOOL:${MPI_CXX_FOUND}>:${GFDR_MPIRUN}>)
 set_tests_properties(reproduce_kept_results PROPERTIES LABELS reproduce TIMEOUT 900)
-gfdr_add_gtest(reproduce_unit_tests SOURCES tests/dirty_tree_test.cpp LIBS gfdr_engine LABELS unit)
-target_include_directories(reproduce_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Unit tests in their own file: the sanitizer job builds every program named beside a unit test.
+add_subdirectory(tests)
