@@ -37,9 +37,8 @@ set(golden_args_boltzmann_profile --error-blocks 24)
 set(golden_args_equipartition_r1 --error-blocks 12 --skip p_vx_error --skip p_vz_error)
 set(golden_args_scaling_collapse_g --error-blocks 24 --skip omega_hat --skip Z_minus_K_over_mg
     --edge-nan --kurtosis S_hat_=4.5)
-# One row per realization: no error, and another trajectory's realizations are other samples.
-set(golden_args_steady_state_balance --error-blocks 24 --skip wall_force --skip injected_power
-    --skip dissipated_power)
+# The checks' systematic is estimated from the run (compared as contact.tsv's *_bias columns).
+set(golden_args_steady_state_balance --error-blocks 24 --skip systematic)
 set(golden_args_stability --error-blocks 48 --skip first_order_nonlinearity)
 foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_g steady_state_balance stability)
   add_test(NAME verify_${case}

@@ -24,8 +24,9 @@ const std::vector<CaseInfo>& all_cases() {
          "~1.5 CPU hours",
          scaling_collapse_g},
         {"steady_state_balance",
-         "r = 1 and 0.99: bottom-wall momentum flux = M g, injected energy = dissipated energy",
-         "4x the realizations and 4x the record of quick: ~8e8 events, ~4 CPU minutes",
+         "the wall seen from the disks: n <m vz^2> at contact = M g / L (r = 1 and 0.99); "
+         "r = 1: contact density N m g / (L k_B T0), wall collision rate N g (m/2 pi k_B T0)^1/2",
+         "4x the realizations and 4x the record of quick: ~8e8 events, ~3 CPU minutes",
          steady_state_balance},
         {"stability",
          "collapse caught by the watchdog without TC, insensitive to t_c with it; response "

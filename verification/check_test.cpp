@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 namespace gfdr::verify {
@@ -100,6 +101,45 @@ TEST(WorstZCheck, InfiniteScoreFailsOrdinaryAndPowerChecks) {
 TEST(WorstZCheck, NoScoresFailOrdinaryAndPowerChecks) {
     EXPECT_FALSE(worst({}, false).passed());
     EXPECT_FALSE(worst({}, true).passed());
+}
+
+// A polynomial's averages over bins [b h, (b + 1) h): the known answer for the extrapolation.
+std::vector<double> bin_averages(const std::vector<double>& coefficients, int bins, double h) {
+    std::vector<double> out;
+    for (int b = 0; b < bins; ++b) {
+        double sum = 0.0;
+        for (std::size_t k = 0; k < coefficients.size(); ++k) {
+            const double p = double(k + 1);
+            sum += coefficients[k] * (std::pow((b + 1) * h, p) - std::pow(b * h, p)) / (p * h);
+        }
+        out.push_back(sum);
+    }
+    return out;
+}
+
+TEST(ExtrapolationWeights, ReproduceAPolynomialOfTheirDegreeFromItsBinAverages) {
+    const std::vector<double> cubic{0.5, -0.49, 0.2, -0.07}, quartic{0.5, -0.49, 0.2, -0.07, 0.03};
+    for (const auto& [bins, degree, polynomial] :
+         {std::tuple{24, 3, cubic}, std::tuple{29, 4, quartic}, std::tuple{29, 4, cubic}}) {
+        const auto weights = extrapolation_weights(bins, degree);
+        const auto y = bin_averages(polynomial, bins, 1.0 / 32);
+        double value = 0.0, sum = 0.0;
+        for (int b = 0; b < bins; ++b) {
+            value += weights[b] * y[b];
+            sum += weights[b];
+        }
+        EXPECT_NEAR(value, 0.5, 1e-12) << bins << " bins, degree " << degree;
+        EXPECT_NEAR(sum, 1.0, 1e-12);
+    }
+}
+
+TEST(ExtrapolationWeights, ALowerDegreeMissesTheCurvature) {
+    // Power test of the one above: a line through the bin averages of a parabola is biased.
+    const auto weights = extrapolation_weights(16, 1);
+    const auto y = bin_averages({0.5, 0.0, 1.0}, 16, 1.0 / 32);
+    double value = 0.0;
+    for (int b = 0; b < 16; ++b) value += weights[b] * y[b];
+    EXPECT_GT(std::fabs(value - 0.5), 1e-3);
 }
 
 } // namespace

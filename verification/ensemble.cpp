@@ -29,7 +29,7 @@ Realization run_realization(const EnsemblePlan& plan, const EngineState& start, 
     r.record_start = engine.time();
     ProfileAccumulator profile(scene.profile_bin_width, scene.width);
     const auto steps = static_cast<long>(plan.record / scene.sample_interval + 0.5);
-    r.samples.reserve(static_cast<std::size_t>(steps) + 1);
+    if (plan.record_samples) r.samples.reserve(static_cast<std::size_t>(steps) + 1);
     const auto bins = static_cast<std::size_t>(plan.velocity_bins);
     r.vx_histogram.assign(bins, 0.0);
     r.vz_histogram.assign(bins, 0.0);
@@ -40,7 +40,7 @@ Realization run_realization(const EnsemblePlan& plan, const EngineState& start, 
     };
     for (long k = 0; k <= steps; ++k) {
         engine.advance_to(plan.decorrelation + static_cast<double>(k) * scene.sample_interval);
-        r.samples.push_back(engine.sample());
+        if (plan.record_samples) r.samples.push_back(engine.sample());
         if (plan.record_profile) profile.record(engine);
         if (bins > 0)
             engine.for_each_disk([&](double, double, double vx, double vz) {

@@ -35,6 +35,9 @@ struct EnsemblePlan {
     double velocity_bin_width = 0.25; // in (k_B T0 / m)^(1/2)
     int threads = 1;
     bool record_snapshot = false; // keep the disk positions at the end of the record
+    // false: keep no time series (a case that samples densely only for its profile would
+    // otherwise hold every sample of every realization).
+    bool record_samples = true;
 };
 
 // Runs the base scene from its random initial state for `time` and returns the final raw

@@ -47,5 +47,24 @@ TEST(Ensemble, RealizationSamplesFallOnTheirGridWhateverTheSavedState) {
     }
 }
 
+TEST(Ensemble, WithoutSamplesTheProfileAndTrajectoryAreTheSame) {
+    const EngineState start = equilibrate(column(), 7.3);
+    EnsemblePlan plan;
+    plan.scene = column();
+    plan.scene.sample_interval = 0.1;
+    plan.decorrelation = 1.1;
+    plan.record = 4.0;
+    plan.record_profile = true;
+    const Realization with = run_realization(plan, start, 2);
+    plan.record_samples = false;
+    const Realization without = run_realization(plan, start, 2);
+    EXPECT_EQ(with.samples.size(), 41u);
+    EXPECT_TRUE(without.samples.empty());
+    EXPECT_EQ(without.counts_end.events, with.counts_end.events);
+    ASSERT_EQ(without.profile.size(), with.profile.size());
+    for (std::size_t b = 0; b < with.profile.size(); ++b)
+        EXPECT_EQ(without.profile[b].count, with.profile[b].count) << b;
+}
+
 } // namespace
 } // namespace gfdr::verify
