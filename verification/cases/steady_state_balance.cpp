@@ -1,5 +1,6 @@
 // steady_state_balance: what the bottom wall does to a stationary column, measured from the
-// disks' positions and velocities at the sample times, never from the engine's running totals.
+// disks' positions and velocities at the sample times and from the number of wall collisions,
+// never from the engine's momentum and energy totals.
 //
 // The totals obey M dV_z = J_wall - M g dt and dE = injected - dissipated exactly (engine_test),
 // so over a record the wall force is M g and the injected power the dissipated one for any
@@ -17,10 +18,11 @@
 //     velocities are Maxwellian at T0 at every height, <m v_z^2> = k_B T0, and (a) becomes the
 //     hard-wall contact theorem n_c = lim n(z) = N m g / (L k_B T0), no geometric factor since n
 //     counts centres and none lies below sigma/2.
-// (c) r = 1: disks reach the wall at L n_c <|v_z|; v_z < 0> = L n_c (k_B T0 / 2 pi m)^1/2 per unit
-//     time, so by (b) the wall collision rate is N g (m / 2 pi k_B T0)^1/2; each collision then
-//     gives m (<|v_in|> + <v_out>) = (2 pi m k_B T0)^1/2 on average (both flux-weighted at T0).
-//     Its energy analogue is an identity: at r = 1 injected energy = dE exactly.
+// (c) r = 1: disks reach the wall at L n_c times the integral of |v_z| f(v_z) over v_z < 0, f
+//     the Maxwellian at T0: L n_c (k_B T0 / 2 pi m)^1/2 per unit time, so by (b) the wall
+//     collision rate is N g (m / 2 pi k_B T0)^1/2; each collision gives m (<|v_in|> + <v_out>) =
+//     (2 pi m k_B T0)^1/2 on average (both flux-weighted Maxwellians at T0). Its energy analogue
+//     is an identity: at r = 1 the injected energy is dE exactly, zero per collision on average.
 // The contact values are extrapolated from bins of sigma/32 (sigma/2 is a bin edge, exactly).
 #include "../cases.hpp"
 #include "../ensemble.hpp"
