@@ -11,6 +11,7 @@ add_library(gfdr_analysis STATIC
   src/spectrum.cpp
   src/statistics.cpp
   src/step_response.cpp
+  src/sum_rule.cpp
   src/two_bath_closed_form.cpp
   src/two_bath_synthetic.cpp
   src/velocity_distribution.cpp
@@ -53,6 +54,8 @@ gfdr_add_gtest(analysis_spectrum_test SOURCES tests/spectrum_test.cpp
 gfdr_add_gtest(analysis_step_response_test SOURCES tests/step_response_test.cpp
                LIBS gfdr_analysis LABELS unit)
 gfdr_add_gtest(analysis_fdr_test SOURCES tests/fdr_test.cpp
+               LIBS gfdr_analysis LABELS unit)
+gfdr_add_gtest(analysis_sum_rule_test SOURCES tests/sum_rule_test.cpp
                LIBS gfdr_analysis LABELS unit)
 gfdr_add_gtest(analysis_windowed_fdr_test SOURCES tests/windowed_fdr_test.cpp
                LIBS gfdr_analysis LABELS unit)

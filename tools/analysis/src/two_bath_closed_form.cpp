@@ -1,11 +1,15 @@
 #include "two_bath_closed_form.hpp"
 
+#include "gsl_errors.hpp"
 #include "two_bath_matrices.hpp"
 
+#include <gsl/gsl_integration.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <cmath>
 #include <complex>
+#include <functional>
+#include <memory>
 #include <stdexcept>
 
 namespace gfdr::analysis {
@@ -104,6 +108,56 @@ double two_bath_effective_temperature(const TwoBathModel& model) {
 double two_bath_fdr_ratio(const TwoBathModel& model, double omega, double temperature) {
     return omega * two_bath_spectrum(model, omega) /
            (2.0 * temperature * two_bath_response(model, omega).imag);
+}
+
+namespace {
+
+// ∫_0^high f by QAG on `pieces` equal intervals (a narrow peak inside one long interval could
+// be missed by the first estimate).
+double integrate(const std::function<double(double)>& f, double high) {
+    constexpr int pieces = 256;
+    constexpr std::size_t limit = 1000;
+    struct Free {
+        void operator()(gsl_integration_workspace* w) const { gsl_integration_workspace_free(w); }
+    };
+    std::unique_ptr<gsl_integration_workspace, Free> workspace(
+        gsl_integration_workspace_alloc(limit));
+    if (!workspace) throw std::bad_alloc();
+    gsl_function function;
+    function.function = [](double x, void* p) {
+        return (*static_cast<const std::function<double(double)>*>(p))(x);
+    };
+    function.params = const_cast<std::function<double(double)>*>(&f);
+    const GslErrorsAsStatus errors;
+    double sum = 0.0;
+    for (int k = 0; k < pieces; ++k) {
+        double value = 0.0, error = 0.0;
+        const int status =
+            gsl_integration_qag(&function, high * k / pieces, high * (k + 1) / pieces, 0.0, 1e-10,
+                                limit, GSL_INTEG_GAUSS61, workspace.get(), &value, &error);
+        if (status != GSL_SUCCESS)
+            throw std::runtime_error("two-bath moment: the quadrature did not converge");
+        sum += value;
+    }
+    return sum;
+}
+
+} // namespace
+
+double two_bath_response_moment(const TwoBathModel& model, double cutoff) {
+    validate(model);
+    if (!(std::isfinite(cutoff) && cutoff > 0.0))
+        throw std::invalid_argument("two_bath_response_moment: cutoff must be > 0");
+    return integrate([&](double w) { return w * responses(model, w).xx.imag(); }, cutoff);
+}
+
+double two_bath_fluctuation_moment(const TwoBathModel& model, double temperature, double cutoff) {
+    validate(model);
+    if (!(std::isfinite(cutoff) && cutoff > 0.0 && std::isfinite(temperature) && temperature > 0.0))
+        throw std::invalid_argument("two_bath_fluctuation_moment: cutoff and T must be > 0");
+    return integrate(
+        [&](double w) { return w * w * two_bath_spectrum(model, w) / (2.0 * temperature); },
+        cutoff);
 }
 
 std::vector<double> two_bath_autocovariance(const TwoBathModel& model, double dt,

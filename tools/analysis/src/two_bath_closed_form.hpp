@@ -58,6 +58,15 @@ double two_bath_effective_temperature(const TwoBathModel& model);
 // ω S_x / (2 T χ''_xx): the FDR's temperature at ω in units of T.
 double two_bath_fdr_ratio(const TwoBathModel& model, double omega, double temperature);
 
+// The parts below `cutoff` of the sum rule's two sides (sum_rule.hpp): ∫_0^cutoff ω χ''_xx dω,
+// which tends to π / (2M), and ∫_0^cutoff ω (ω S_x / 2T) dω, which tends to π <ẋ²> / (2T), both
+// as γ_x / (M² cutoff) (times T_x / T for the second): the large-ω tails χ'' → γ_x / (M² ω³),
+// S → 2 γ_x T_x / (M² ω⁴). Adaptive quadrature (GSL QAG) on 256 equal pieces, relative accuracy
+// 1e-10 each: the peaks are narrow against the cutoffs of interest. Throws std::invalid_argument
+// unless cutoff > 0 and temperature > 0.
+double two_bath_response_moment(const TwoBathModel& model, double cutoff);
+double two_bath_fluctuation_moment(const TwoBathModel& model, double temperature, double cutoff);
+
 // <x(0) x(t)> at t = k dt, k = 0 .. count − 1: [e^{At} C]_xx.
 std::vector<double> two_bath_autocovariance(const TwoBathModel& model, double dt,
                                             std::size_t count);

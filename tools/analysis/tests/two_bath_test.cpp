@@ -87,6 +87,39 @@ TEST(TwoBathClosedForm, SumRulesAndTheLyapunovVariance) {
     }
 }
 
+TEST(TwoBathClosedForm, TruncatedMomentsApproachTheSumRule) {
+    // The QAG moments against Simpson's rule (above) up to 400, and their approach to π / (2M)
+    // as the tails of γ_x / (M² ω³) beyond the cutoff: at 400 within the next order (1e-7).
+    for (const TwoBathModel& m : {note_example(), with_slow_mode(3.0)}) {
+        const double t_eff = two_bath_effective_temperature(m), high = 400.0;
+        const int intervals = 80000;
+        const double first =
+            simpson([&](double w) { return w * two_bath_response(m, w).imag; }, high, intervals);
+        EXPECT_TRUE(within(two_bath_response_moment(m, high), first, 1e-8, "response moment"));
+        const double second =
+            simpson([&](double w) { return w * w * two_bath_spectrum(m, w) / (2.0 * t_eff); }, high,
+                    intervals);
+        EXPECT_TRUE(within(two_bath_fluctuation_moment(m, t_eff, high), second, 1e-8,
+                           "fluctuation moment"));
+        const double value = std::numbers::pi / (2.0 * m.mass),
+                     tail = m.friction / (m.mass * m.mass);
+        EXPECT_TRUE(
+            within(two_bath_response_moment(m, high) + tail / high, value, 1e-6, "response"));
+        EXPECT_TRUE(within(two_bath_fluctuation_moment(m, t_eff, high) +
+                               tail * m.temperature / (t_eff * high),
+                           value, 1e-6, "fluctuation"));
+    }
+    // With two temperatures the sides differ below a finite cutoff (the weight moved between
+    // frequencies), by more than the tails.
+    const TwoBathModel hot = with_slow_mode(3.0);
+    const double t_eff = two_bath_effective_temperature(hot);
+    EXPECT_GT(std::fabs(two_bath_fluctuation_moment(hot, t_eff, 1.5) -
+                        two_bath_response_moment(hot, 1.5)),
+              0.05);
+    EXPECT_THROW(two_bath_response_moment(hot, 0.0), std::invalid_argument);
+    EXPECT_THROW(two_bath_fluctuation_moment(hot, -1.0, 1.0), std::invalid_argument);
+}
+
 TEST(TwoBathClosedForm, FrequenciesScaleWithGravity) {
     const TwoBathModel m = with_slow_mode(3.0);
     for (double lambda : {0.9, 1.1}) {
