@@ -4,7 +4,9 @@ add_library(gfdr_measure STATIC
   ensemble.cpp
   progress.cpp
   cases/fdr_measurement.cpp
-  cases/fdr_reduction.cpp)
+  cases/fdr_reduction.cpp
+  cases/fdr_sum_rule.cpp
+  cases/fdr_time_domain.cpp)
 target_include_directories(gfdr_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 target_link_libraries(gfdr_measure PUBLIC gfdr_engine gfdr_analysis GSL::gsl)
 
@@ -69,6 +71,10 @@ gfdr_add_gtest(check_unit_tests SOURCES check_test.cpp LIBS gfdr_measure LABELS 
 # Known answers of the FDR chain (fdr_reduction.hpp) on synthetic two-bath campaigns.
 gfdr_add_gtest(fdr_known_answer_test
   SOURCES cases/fdr_reduction_test.cpp cases/synthetic_campaign.cpp
+  LIBS gfdr_measure LABELS unit)
+# Known answers of the sum rule, the FDR in time and their pieces on the same campaigns.
+gfdr_add_gtest(fdr_diagnostics_test
+  SOURCES cases/fdr_sum_rule_test.cpp cases/fdr_time_domain_test.cpp cases/synthetic_campaign.cpp
   LIBS gfdr_measure LABELS unit)
 # The same chain over many seeds: its bias and the calibration of its errors (label
 # calibration, ~3 min on one core; excluded from the default test preset).

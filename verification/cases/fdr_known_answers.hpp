@@ -69,6 +69,24 @@ inline ChainRun run_chain(const SyntheticCampaign& campaign) {
     return run_chain(campaign, campaign);
 }
 
+// The chain on a campaign's records with the records kept (for the estimators that read them
+// beside the chain's outputs: fdr_time_domain.hpp), its grid up to `grid_high_hat`.
+struct RecordsRun {
+    SyntheticCampaign campaign;
+    SyntheticRecords records;
+    FdrReduction reduction;
+    KnownAnswer known;
+};
+inline RecordsRun run_records(const SyntheticCampaign& campaign, double grid_high_hat = 8.0) {
+    RecordsRun run{campaign, synthetic_records(campaign), {}, {}};
+    FdrReductionOptions options = synthetic_reduction_options(campaign);
+    options.grid_high_hat = grid_high_hat;
+    run.reduction = reduce_fdr(run.records.scene, run.records.stationary, run.records.plus,
+                               run.records.minus, options);
+    run.known = known_answer(campaign, run.reduction.grid);
+    return run;
+}
+
 // (chain - known) / chain error on the bins the band took.
 inline std::vector<double> bin_z_scores(const ChainRun& run, const std::vector<double>& known) {
     const FdrTemperature& t = run.reduction.temperature;

@@ -9,15 +9,27 @@
 namespace gfdr::verify {
 namespace {
 
-// Control variates for a step response: each realization's record starts from a random
-// stationary fluctuation (delta Z(0), V_z(0)) whose free relaxation dominates the noise of
-// Z(t) at short times. The stationary mean of both controls is known (Z_bar from the
-// stationary runs, 0 for V_z), so removing the part of Z(t) linear in them, with coefficients
-// fitted by least squares across realizations at each t, leaves the mean unchanged and
-// shrinks the variance by the fraction the controls explain.
-// The coefficients are fitted on the realizations outside group `excluded` of `groups` (all of
-// them when `excluded` is no group), so that a delete-one-group replicate refits them without
-// the group it leaves out, as it leaves it out of `stationary_height`.
+// Truncating the Fourier integral of u = Z - Z_inf at T_int turns the noise of u(T_int) into a
+// white floor u(T_int) sin(omega T_int) in chi''. A cos^2 taper over the last third of the
+// window removes it; it biases chi only by what is left of the relaxation there (the tail
+// mean is reported with the relaxation table so that this can be checked).
+void taper_window(std::vector<std::vector<double>>& heights, std::size_t integration_samples) {
+    const std::size_t taper_start = 2 * integration_samples / 3;
+    for (auto& z : heights) {
+        double tail = 0.0;
+        for (std::size_t t = integration_samples; t < z.size(); ++t) tail += z[t];
+        tail /= static_cast<double>(z.size() - integration_samples);
+        for (std::size_t t = taper_start; t < integration_samples; ++t) {
+            const double phase = M_PI / 2 * static_cast<double>(t - taper_start) /
+                                 static_cast<double>(integration_samples - taper_start);
+            const double w = std::cos(phase) * std::cos(phase);
+            z[t] = tail + w * (z[t] - tail);
+        }
+    }
+}
+
+} // namespace
+
 void remove_initial_fluctuation(std::vector<std::vector<double>>& heights,
                                 const std::vector<double>& velocity0, double stationary_height,
                                 std::size_t groups, std::size_t excluded) {
@@ -56,27 +68,6 @@ void remove_initial_fluctuation(std::vector<std::vector<double>>& heights,
         for (std::size_t r = 0; r < realizations; ++r) heights[r][t] -= a * x[r] + b * v[r];
     }
 }
-
-// Truncating the Fourier integral of u = Z - Z_inf at T_int turns the noise of u(T_int) into a
-// white floor u(T_int) sin(omega T_int) in chi''. A cos^2 taper over the last third of the
-// window removes it; it biases chi only by what is left of the relaxation there (the tail
-// mean is reported with the relaxation table so that this can be checked).
-void taper_window(std::vector<std::vector<double>>& heights, std::size_t integration_samples) {
-    const std::size_t taper_start = 2 * integration_samples / 3;
-    for (auto& z : heights) {
-        double tail = 0.0;
-        for (std::size_t t = integration_samples; t < z.size(); ++t) tail += z[t];
-        tail /= static_cast<double>(z.size() - integration_samples);
-        for (std::size_t t = taper_start; t < integration_samples; ++t) {
-            const double phase = M_PI / 2 * static_cast<double>(t - taper_start) /
-                                 static_cast<double>(integration_samples - taper_start);
-            const double w = std::cos(phase) * std::cos(phase);
-            z[t] = tail + w * (z[t] - tail);
-        }
-    }
-}
-
-} // namespace
 
 std::vector<std::vector<double>> concatenate_groups(const std::vector<std::vector<double>>& series,
                                                     std::size_t groups) {

@@ -31,6 +31,19 @@ std::vector<std::vector<double>> group_means(const std::vector<std::vector<doubl
 // Each group's mean of one number per realization.
 std::vector<double> group_means(const std::vector<double>& values, std::size_t groups);
 
+// Control variates for a step response: each realization's record starts from a random
+// stationary fluctuation (delta Z(0), V_z(0)) whose free relaxation dominates the noise of
+// Z(t) at short times. The stationary mean of both controls is known (Z_bar from the
+// stationary runs, 0 for V_z), so removing the part of Z(t) linear in them, with coefficients
+// fitted by least squares across realizations at each t, leaves the mean unchanged and
+// shrinks the variance by the fraction the controls explain.
+// The coefficients are fitted on the realizations outside group `excluded` of `groups` (all of
+// them when `excluded` is no group), so that a delete-one-group replicate refits them without
+// the group it leaves out, as it leaves it out of `stationary_height`.
+void remove_initial_fluctuation(std::vector<std::vector<double>>& heights,
+                                const std::vector<double>& velocity0, double stationary_height,
+                                std::size_t groups, std::size_t excluded);
+
 // The spectrum of Z, K_bar, T_eff and Z_bar from recorded stationary realizations, each
 // `segment_length * segments` samples long.
 StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Realization>& runs,

@@ -84,22 +84,28 @@ analysis::FdrScale matched_scale(const analysis::FdrComparison& matched,
 // else from the two errors as if independent.
 BinRatio bin_ratio(const analysis::FdrComparison& matched, const ResponseMeasurement& m,
                    const WindowedPrediction& prediction) {
-    BinRatio out{matched.angular_frequency, {}, {}};
+    BinRatio out{matched.angular_frequency, {}, {}, {}, {}};
     const std::size_t groups = m.imag_replicates.size();
     const bool replicated = groups >= 2 && groups == prediction.replicates.size();
-    std::vector<double> replicates(groups);
+    std::vector<double> replicates(groups), differences(groups);
     for (std::size_t j = 0; j < matched.lhs.size(); ++j) {
         const double ratio = matched.lhs[j] / matched.rhs[j];
+        const double difference = matched.lhs[j] - matched.rhs[j];
         out.value.push_back(ratio);
         if (replicated) {
-            for (std::size_t g = 0; g < groups; ++g)
+            for (std::size_t g = 0; g < groups; ++g) {
                 replicates[g] = prediction.replicates[g][j] / m.imag_replicates[g][j];
+                differences[g] = prediction.replicates[g][j] - m.imag_replicates[g][j];
+            }
             out.error.push_back(std::sqrt(analysis::jackknife_variance(replicates)));
+            out.difference_error.push_back(std::sqrt(analysis::jackknife_variance(differences)));
         } else {
             out.error.push_back(std::fabs(ratio) *
                                 std::hypot(matched.lhs_error[j] / matched.lhs[j],
                                            matched.rhs_error[j] / matched.rhs[j]));
+            out.difference_error.push_back(std::hypot(matched.lhs_error[j], matched.rhs_error[j]));
         }
+        out.z.push_back(difference / out.difference_error.back());
     }
     return out;
 }
@@ -209,6 +215,29 @@ FdrTemperature fdr_temperature(const StationaryMeasurement& stationary,
     return out;
 }
 
+RatioDepartures ratio_departures(const BinRatio& ratio, double low, double high, std::size_t stride,
+                                 double false_failure_rate, int dof) {
+    if (stride == 0) throw std::invalid_argument("ratio_departures: stride must be >= 1");
+    RatioDepartures out;
+    std::size_t since_last = stride; // so that the first bin in the band is taken
+    for (std::size_t j = 0; j < ratio.value.size(); ++j) {
+        const double omega = ratio.angular_frequency[j];
+        if (omega < low || omega > high) continue;
+        if (since_last < stride) {
+            ++since_last;
+            continue;
+        }
+        since_last = 1;
+        out.tested.push_back(j);
+        out.z.push_back(ratio.z[j]);
+    }
+    out.threshold = z_threshold(false_failure_rate, static_cast<int>(out.tested.size()), dof);
+    for (std::size_t i = 0; i < out.tested.size(); ++i)
+        // A NaN z (a bin without an error) is reported as departing: it cannot be told to agree.
+        if (!(std::fabs(out.z[i]) <= out.threshold)) out.departed.push_back(out.tested[i]);
+    return out;
+}
+
 namespace {
 
 std::vector<std::vector<double>> heights_of(const std::vector<Realization>& runs) {
@@ -229,7 +258,7 @@ FdrReduction reduce_fdr(const Scene& scene, const std::vector<Realization>& stat
     FdrReduction out;
     out.stationary = reduce_stationary(scene, stationary, o.segment_samples, o.groups);
     out.time_scale = analysis::thermal_velocity(out.stationary.kinetic.mean) / scene.gravity;
-    out.grid = response_grid(out.stationary.spectrum, out.time_scale);
+    out.grid = response_grid(out.stationary.spectrum, out.time_scale, o.grid_high_hat);
     out.response = reduce_response(scene, o.relative_step, plus, minus, o.integration_time,
                                    out.grid, out.stationary.height_groups, o.groups);
     if (o.bound_remainder) bound_step_remainder(out.response, o.relative_step);

@@ -55,9 +55,15 @@ windowed_predictions(const std::vector<std::vector<double>>& stationary_heights,
 
 // kappa(omega) = prediction / chi'' per bin, with its delete-one-group jackknife error (both
 // sides' replicates: it carries their correlation through the shared branch states; statistical
-// only, without the +-dg remainder bound).
+// only, without the +-dg remainder bound). Whether kappa departs from 1 is told by z, the
+// difference prediction - chi'' over its jackknife (the replicates paired the same way): linear
+// in the data, it keeps its t distribution where chi'' is noisy, which the ratio's jackknife does
+// not (the ratio of two noisy numbers is skewed: on the equilibrium two-bath campaigns its z has
+// rms 1.3-3 above omega_hat ~ 3.5). Without replicates, z and the error take the two sides'
+// errors as independent.
 struct BinRatio {
     std::vector<double> angular_frequency, value, error;
+    std::vector<double> difference_error, z; // of prediction - chi''; z = difference / its error
 };
 
 struct FdrTemperature {
@@ -82,6 +88,20 @@ FdrTemperature fdr_temperature(const StationaryMeasurement& stationary,
                                const std::optional<WindowedPredictions>& predictions,
                                double omega_low, double omega_high, std::size_t stride);
 
+// Where kappa(omega) departs from 1: the ratio's z (prediction - chi'' over its error) on every
+// `stride`-th bin of [omega_low, omega_high] (taken as the band statistic takes them, so that
+// their errors are nearly independent), and those with |z| above the Bonferroni threshold for
+// that many bins at `false_failure_rate` in all, with Student t of `dof` (the groups - 1 of the
+// jackknife).
+struct RatioDepartures {
+    std::vector<std::size_t> tested; // bins of the ratio
+    std::vector<double> z;           // per tested bin
+    std::vector<std::size_t> departed;
+    double threshold = 0.0;
+};
+RatioDepartures ratio_departures(const BinRatio& ratio, double omega_low, double omega_high,
+                                 std::size_t stride, double false_failure_rate, int dof);
+
 // What the reproduce campaign fixes for a scene.
 struct FdrReductionOptions {
     std::size_t segment_samples = 1024;             // of the stationary spectrum's Hann segments
@@ -90,6 +110,7 @@ struct FdrReductionOptions {
     double integration_time = 0.0;                  // of the step-response window (time units)
     double band_low_hat = 1.0, band_high_hat = 4.0; // omega_hat = omega c/g
     bool bound_remainder = true;                    // bound_step_remainder on chi's errors
+    double grid_high_hat = 8.0;                     // response_grid's omega_hat_high
 };
 
 struct FdrReduction {

@@ -60,6 +60,43 @@ constexpr double jackknife_dof = 15.0; // 16 groups
     return ::testing::AssertionFailure() << s.str();
 }
 
+// Where the per-bin ratio departs from 1 over the whole grid (omega_hat < 8, every band-stride-th
+// bin: 16 bins), at 1e-3 for all of them; and each bin's z (prediction - chi'' over its error)
+// against the closed forms' difference through the windows, e = (known prediction - known chi'')
+// over the same error, at the same threshold.
+struct Departures {
+    RatioDepartures found;
+    std::vector<double> expected; // e per tested bin
+};
+Departures departures(const ChainRun& run, const SyntheticCampaign& c) {
+    const FdrReduction& r = run.reduction;
+    const std::size_t stride = fdr_band_stride(r.grid, r.stationary.spectrum,
+                                               synthetic_reduction_options(c).integration_time);
+    const BinRatio& ratio = r.temperature.ratio;
+    Departures out{ratio_departures(ratio, 0.0, r.grid.omega(r.grid.count - 1), stride, 1e-3,
+                                    static_cast<int>(c.groups) - 1),
+                   {}};
+    for (const std::size_t j : out.found.tested)
+        out.expected.push_back((run.known.prediction[j] - run.known.response[j]) /
+                               ratio.difference_error[j]);
+    return out;
+}
+
+::testing::AssertionResult departures_match(const Departures& d, const ChainRun& run) {
+    std::ostringstream s;
+    bool ok = true;
+    s << "threshold " << d.found.threshold << "; omega_hat, ratio, known ratio, z, expected z:";
+    for (std::size_t i = 0; i < d.found.tested.size(); ++i) {
+        const std::size_t j = d.found.tested[i];
+        s << "\n  " << run.reduction.grid.omega(j) * run.reduction.time_scale << " "
+          << run.reduction.temperature.ratio.value[j] << " " << run.known.ratio[j] << " "
+          << d.found.z[i] << " " << d.expected[i];
+        ok = ok && std::fabs(d.found.z[i] - d.expected[i]) <= d.found.threshold;
+    }
+    if (ok) return ::testing::AssertionSuccess() << s.str();
+    return ::testing::AssertionFailure() << s.str();
+}
+
 SyntheticCampaign campaign(double hot, double slow, std::uint64_t seed) {
     SyntheticCampaign c;
     c.model = paper_like_model(hot, slow);
@@ -92,6 +129,11 @@ TEST(FdrKnownAnswer, EquilibriumGivesKappaOne) {
     const auto& temperature = run.reduction.stationary.temperature;
     EXPECT_TRUE(z_within(temperature.mean, run.known.effective_temperature, temperature.error,
                          kappa_z, "T_eff"));
+    // Bin by bin over the whole grid: the ratio departs from 1 nowhere.
+    const Departures d = departures(run, campaign(1.0, 1.0, 1));
+    EXPECT_EQ(d.found.tested.size(), 16u);
+    EXPECT_TRUE(d.found.departed.empty()) << departures_match(d, run).message();
+    EXPECT_TRUE(departures_match(d, run));
 }
 
 TEST(FdrKnownAnswer, AResponseTheFdrDoesNotPredictIsSeen) {
@@ -128,6 +170,20 @@ TEST(FdrKnownAnswer, TwoTemperaturesGiveTheClosedFormKappaBinByBin) {
     const std::vector<double> one(run.known.ratio.size(), 1.0);
     EXPECT_FALSE(bins_consistent(bin_z_scores(run, one), "per-bin kappa against 1"));
     EXPECT_LT(t.matched_band->p_value, 1e-3);
+    // Over the whole grid each bin's z is the closed forms', and the ratio departs from 1 at
+    // every bin where that is expected at |z| >= threshold + 3 (there must be one).
+    const Departures d = departures(run, campaign(6.0, 0.3, 3));
+    EXPECT_TRUE(departures_match(d, run));
+    std::size_t sure = 0;
+    for (std::size_t i = 0; i < d.found.tested.size(); ++i) {
+        if (std::fabs(d.expected[i]) < d.found.threshold + 3.0) continue;
+        ++sure;
+        const std::size_t j = d.found.tested[i];
+        EXPECT_NE(std::find(d.found.departed.begin(), d.found.departed.end(), j),
+                  d.found.departed.end())
+            << "bin " << j << " " << departures_match(d, run).message();
+    }
+    EXPECT_GE(sure, 1u) << departures_match(d, run).message();
 }
 
 TEST(FdrKnownAnswer, ThePlusMinusAverageCancelsTheNonlinearity) {

@@ -1,6 +1,7 @@
 #include "synthetic_campaign.hpp"
 
 #include "langevin_synthetic.hpp"
+#include "spectrum.hpp"
 #include "two_bath_synthetic.hpp"
 #include "windowed_fdr.hpp"
 
@@ -150,7 +151,12 @@ KnownAnswer known_answer(const SyntheticCampaign& c, const analysis::FrequencyGr
         (sign > 0 ? out.response_plus : out.response_minus) = analysis::windowed_fdr_prediction(
             u, lambda * dt, 1.0, lambda * window, lambda * tail, grid);
     }
+    const auto periodogram = analysis::expected_periodogram(
+        analysis::two_bath_autocovariance(model, dt, c.segment_samples), dt,
+        analysis::SpectralWindow::hann);
     for (std::size_t j = 0; j < grid.count; ++j) {
+        out.fdr_lhs.push_back(grid.omega(j) * periodogram.at(grid.first_index + j) /
+                              (2.0 * out.effective_temperature));
         out.prediction.push_back(0.5 * out.prediction_plus[j] + 0.5 * out.prediction_minus[j]);
         out.response.push_back(0.5 * out.response_plus[j] + 0.5 * out.response_minus[j]);
         out.ratio.push_back(out.prediction[j] / out.response[j]);
@@ -160,6 +166,41 @@ KnownAnswer known_answer(const SyntheticCampaign& c, const analysis::FrequencyGr
             analysis::two_bath_fdr_ratio(model, grid.omega(j), out.effective_temperature));
     }
     return out;
+}
+
+} // namespace gfdr::verify
+
+namespace gfdr::verify {
+
+KnownTimeAnswer known_in_time(const SyntheticCampaign& c, const LagGrid& lags) {
+    KnownTimeAnswer out;
+    const analysis::TwoBathModel model = physical_model(c);
+    const double spacing = lags.sample_interval * static_cast<double>(lags.stride);
+    for (const double sign : {1.0, -1.0}) {
+        const double lambda = 1.0 + sign * c.relative_step;
+        // The mean at t_i / lambda = (i + 1) spacing / lambda, i.e. entry i + 1 on that grid.
+        const auto u = analysis::two_bath_step_mean(physical_model(c, lambda), step_force(c, sign),
+                                                    spacing / lambda, lags.count + 1);
+        const double m_dg = c.particles * sign * c.relative_step * c.gravity;
+        auto& r = sign > 0 ? out.response_plus : out.response_minus;
+        for (std::size_t i = 0; i < lags.count; ++i)
+            r.push_back(-lambda * lambda * u[i + 1] / m_dg);
+    }
+    const auto covariance = analysis::two_bath_autocovariance(model, spacing, lags.count + 1);
+    const double t_eff = analysis::two_bath_effective_temperature(model);
+    for (std::size_t i = 0; i < lags.count; ++i) {
+        out.response.push_back(0.5 * out.response_plus[i] + 0.5 * out.response_minus[i]);
+        out.fluctuation.push_back((covariance[0] - covariance[i + 1]) / t_eff);
+        out.difference.push_back(out.response[i] - out.fluctuation[i]);
+    }
+    return out;
+}
+
+KnownMoments known_moments(const SyntheticCampaign& c, double cutoff) {
+    const analysis::TwoBathModel model = physical_model(c);
+    return {c.response_scale * analysis::two_bath_response_moment(model, cutoff),
+            analysis::two_bath_fluctuation_moment(
+                model, analysis::two_bath_effective_temperature(model), cutoff)};
 }
 
 } // namespace gfdr::verify

@@ -10,6 +10,7 @@
 
 #include "ensemble.hpp"
 #include "fdr_reduction.hpp"
+#include "fdr_time_domain.hpp"
 #include "step_response.hpp"
 #include "two_bath_closed_form.hpp"
 
@@ -63,8 +64,28 @@ struct KnownAnswer {
     std::vector<double> response, response_plus, response_minus; // chi''
     std::vector<double> ratio, ratio_plus, ratio_minus;
     std::vector<double> fdr_ratio; // unwindowed, at the bins' omega
+    // omega E[P] / 2 T_eff: the chain's omega S / 2 T_eff in expectation, E[P] the Hann
+    // periodogram's (spectrum.hpp: leakage and aliasing included).
+    std::vector<double> fdr_lhs;
     double effective_temperature = 0.0;
 };
 KnownAnswer known_answer(const SyntheticCampaign& campaign, const analysis::FrequencyGrid& grid);
+
+// What the time-domain comparison (fdr_time_domain.hpp) converges to on `lags`: each sign's R(t)
+// through the scaling relation, exact (lambda² times the stepped model's mean at t / lambda,
+// with the campaign's force: its nonlinearity and response scale included), their average, and
+// (C(0) - C(t)) / T_eff from the closed forms; difference = response - fluctuation.
+struct KnownTimeAnswer {
+    std::vector<double> response, response_plus, response_minus, fluctuation, difference;
+};
+KnownTimeAnswer known_in_time(const SyntheticCampaign& campaign, const LagGrid& lags);
+
+// The sum rule's two sides below `cutoff` (angular frequency) in closed form, unwindowed:
+// response_scale times the model's integral of omega chi'' (the linear answer: no
+// nonlinearity), and the integral of omega (omega S / 2 T_eff).
+struct KnownMoments {
+    double response = 0.0, fluctuation = 0.0;
+};
+KnownMoments known_moments(const SyntheticCampaign& campaign, double cutoff);
 
 } // namespace gfdr::verify
