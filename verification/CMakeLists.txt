@@ -76,6 +76,11 @@ gfdr_add_gtest(fdr_known_answer_test
 gfdr_add_gtest(fdr_diagnostics_test
   SOURCES cases/fdr_sum_rule_test.cpp cases/fdr_time_domain_test.cpp cases/synthetic_campaign.cpp
   LIBS gfdr_measure LABELS unit)
+# The same diagnostics over many seeds, and every check's z at five named seeds (label
+# calibration, ~6 min on one core).
+gfdr_add_gtest(fdr_diagnostics_calibration_test
+  SOURCES cases/fdr_diagnostics_calibration_test.cpp cases/synthetic_campaign.cpp
+  LIBS gfdr_measure LABELS calibration)
 # The same chain over many seeds: its bias and the calibration of its errors (label
 # calibration, ~3 min on one core; excluded from the default test preset).
 gfdr_add_gtest(fdr_chain_calibration_test
