@@ -74,8 +74,8 @@ StepInTime response_in_time(const Scene& scene, double relative_step,
 
 // Both curves and their difference R − (C(0) − C)/T on the lags. The difference's error is the
 // jackknife of the paired replicates (group g of every kind branches from branch state g: the
-// pairing carries the correlation) with the remainder bound in quadrature; z = difference /
-// error.
+// pairing carries the correlation) with the remainder bound in quadrature, as is R's;
+// z = difference / error.
 struct TimeDomainFdr {
     std::vector<double> lag, lag_hat; // time units; in c/g
     std::vector<double> response, response_error, fluctuation, fluctuation_error;
