@@ -23,12 +23,7 @@ using test::paper_like_model;
 using test::RecordsRun;
 using test::run_records;
 
-SyntheticCampaign campaign(double hot, double slow, std::uint64_t seed) {
-    SyntheticCampaign c;
-    c.model = paper_like_model(hot, slow);
-    c.seed = seed;
-    return c;
-}
+using test::campaign;
 
 struct Zs {
     std::vector<double> response, fluctuation, difference; // sum rule, per cutoff

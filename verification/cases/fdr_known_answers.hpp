@@ -6,8 +6,12 @@
 #include "fdr_reduction.hpp"
 #include "synthetic_campaign.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstddef>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace gfdr::verify::test {
@@ -32,6 +36,25 @@ struct ChainRun {
     // what its kappa converges to when kappa(omega) varies over the band. Average, +dg, -dg.
     double expected_scale = 0.0, expected_plus = 0.0, expected_minus = 0.0;
 };
+
+// A campaign of the paper-like model with the campaign's default sizes.
+inline SyntheticCampaign campaign(double hot, double slow, std::uint64_t seed) {
+    SyntheticCampaign c;
+    c.model = paper_like_model(hot, slow);
+    c.seed = seed;
+    return c;
+}
+
+// value +- error against expected within `limit` errors, with the numbers in the message.
+inline ::testing::AssertionResult z_within(double value, double expected, double error,
+                                           double limit, const std::string& what) {
+    const double z = (value - expected) / error;
+    std::ostringstream s;
+    s << what << ": " << value << " +- " << error << ", expected " << expected << ", z = " << z
+      << ", |z| allowed " << limit;
+    if (std::fabs(z) <= limit) return ::testing::AssertionSuccess() << s.str();
+    return ::testing::AssertionFailure() << s.str();
+}
 
 inline double known_scale(const analysis::FdrComparison& matched, const std::vector<double>& lhs,
                           const std::vector<double>& rhs, const analysis::FdrScale& fit) {

@@ -18,12 +18,7 @@ namespace {
 using test::paper_like_model;
 using test::run_chain;
 
-SyntheticCampaign campaign(double hot, double slow, std::uint64_t seed) {
-    SyntheticCampaign c;
-    c.model = paper_like_model(hot, slow);
-    c.seed = seed;
-    return c;
-}
+using test::campaign;
 
 struct Spread {
     analysis::MeanAndError value; // over seeds

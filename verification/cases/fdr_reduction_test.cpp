@@ -33,15 +33,7 @@ using test::run_chain;
 constexpr double kappa_z = 3.0, bin_z = 4.0, bin_p = 1e-3;
 constexpr double jackknife_dof = 15.0; // 16 groups
 
-::testing::AssertionResult z_within(double value, double expected, double error, double limit,
-                                    const std::string& what) {
-    const double z = (value - expected) / error;
-    std::ostringstream s;
-    s << what << ": " << value << " +- " << error << ", expected " << expected << ", z = " << z
-      << ", |z| allowed " << limit;
-    if (std::fabs(z) <= limit) return ::testing::AssertionSuccess() << s.str();
-    return ::testing::AssertionFailure() << s.str();
-}
+using test::z_within;
 
 // Every bin within bin_z and their chi^2 at p >= bin_p.
 ::testing::AssertionResult bins_consistent(const std::vector<double>& z, const std::string& what) {
@@ -97,12 +89,7 @@ Departures departures(const ChainRun& run, const SyntheticCampaign& c) {
     return ::testing::AssertionFailure() << s.str();
 }
 
-SyntheticCampaign campaign(double hot, double slow, std::uint64_t seed) {
-    SyntheticCampaign c;
-    c.model = paper_like_model(hot, slow);
-    c.seed = seed;
-    return c;
-}
+using test::campaign;
 
 TEST(FdrKnownAnswer, EquilibriumGivesKappaOne) {
     // (a) One temperature: the FDR holds, kappa = 1, for the +-dg average and for each sign (the

@@ -28,22 +28,9 @@ using test::run_records;
 constexpr int dof = 15;
 const std::vector<double> cutoffs{4.0, 8.0, 16.0};
 
-SyntheticCampaign campaign(double hot, double slow, std::uint64_t seed) {
-    SyntheticCampaign c;
-    c.model = paper_like_model(hot, slow);
-    c.seed = seed;
-    return c;
-}
+using test::campaign;
 
-::testing::AssertionResult z_within(double value, double expected, double error, double limit,
-                                    const std::string& what) {
-    const double z = (value - expected) / error;
-    std::ostringstream s;
-    s << what << ": " << value << " +- " << error << ", expected " << expected << ", z = " << z
-      << ", |z| allowed " << limit;
-    if (std::fabs(z) <= limit) return ::testing::AssertionSuccess() << s.str();
-    return ::testing::AssertionFailure() << s.str();
-}
+using test::z_within;
 
 SumRule sum_rule_of(const RecordsRun& run) {
     const FdrReduction& r = run.reduction;

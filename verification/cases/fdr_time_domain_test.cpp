@@ -28,12 +28,7 @@ using test::paper_like_model;
 using test::RecordsRun;
 using test::run_records;
 
-SyntheticCampaign campaign(double hot, double slow, std::uint64_t seed) {
-    SyntheticCampaign c;
-    c.model = paper_like_model(hot, slow);
-    c.seed = seed;
-    return c;
-}
+using test::campaign;
 
 struct TimeRun;
 int dof(const TimeRun& t);
