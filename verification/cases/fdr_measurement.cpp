@@ -138,7 +138,8 @@ StationaryMeasurement reduce_stationary(const Scene& scene, const std::vector<Re
     m.spectrum =
         analysis::estimate_power_spectrum(concatenate_groups(heights, groups), spectrum_options);
     m.effective_temperature = group_means(temperature, groups);
-    m.kinetic = mean_error(group_means(kinetic, groups));
+    m.kinetic_groups = group_means(kinetic, groups);
+    m.kinetic = mean_error(m.kinetic_groups);
     m.temperature = mean_error(m.effective_temperature);
     m.height_groups = group_means(height, groups);
     m.height = mean_error(m.height_groups);

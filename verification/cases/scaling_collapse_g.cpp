@@ -7,9 +7,11 @@
 #include "column_scenes.hpp"
 #include "fdr_measurement.hpp"
 
-#include <utility>
-
 #include <cmath>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace gfdr::verify {
 namespace {
@@ -30,6 +32,128 @@ bool covers(const std::vector<double>& x, double t) {
     return !x.empty() && t >= x.front() && t <= x.back();
 }
 
+// One g's stationary record per realization: the segment-averaged periodogram of Z on the
+// reliable bins, K and M V_z^2, for the pooled amplitude ratios and their jackknife.
+struct Ensemble {
+    double gravity = 0.0, particles = 0.0;
+    std::vector<double> omega;
+    std::vector<std::vector<double>> power; // [realization][bin]
+    std::vector<double> kinetic, temperature;
+};
+
+Ensemble ensemble_of(double gravity, int particles, const StationaryMeasurement& m) {
+    Ensemble e;
+    e.gravity = gravity;
+    e.particles = particles;
+    e.kinetic = m.kinetic_groups;
+    e.temperature = m.effective_temperature;
+    const auto first = static_cast<std::ptrdiff_t>(m.spectrum.first_reliable_bin);
+    e.omega.assign(m.spectrum.angular_frequency.begin() + first,
+                   m.spectrum.angular_frequency.end());
+    for (const auto& periodogram : m.spectrum.per_realization)
+        e.power.emplace_back(periodogram.begin() + first, periodogram.end());
+    return e;
+}
+
+struct Curve {
+    std::vector<double> omega_hat, s_hat;
+};
+
+// S_hat(omega_hat) of `e` from every realization but `excluded` (all if out of range), as the
+// case scales it: means first, then c = (2 K)^1/2, omega_hat = omega c/g and
+// S_hat = S / [4 (c/g)^exponent K_COMz/M] (the exponent is 3; 2 for the power check).
+Curve scaled_spectrum(const Ensemble& e, std::size_t excluded, int exponent) {
+    const std::size_t n = e.power.size();
+    const auto count = static_cast<double>(n - (excluded < n ? 1 : 0));
+    double kinetic = 0.0, temperature = 0.0;
+    std::vector<double> power(e.omega.size(), 0.0);
+    for (std::size_t r = 0; r < n; ++r) {
+        if (r == excluded) continue;
+        kinetic += e.kinetic[r] / count;
+        temperature += e.temperature[r] / count;
+        for (std::size_t k = 0; k < power.size(); ++k) power[k] += e.power[r][k] / count;
+    }
+    const double c_over_g = std::sqrt(2.0 * kinetic) / e.gravity;
+    const double normalisation =
+        4.0 * std::pow(c_over_g, exponent) * 0.5 * temperature / e.particles;
+    Curve curve;
+    for (std::size_t k = 0; k < power.size(); ++k) {
+        curve.omega_hat.push_back(e.omega[k] * c_over_g);
+        curve.s_hat.push_back(power[k] / normalisation);
+    }
+    return curve;
+}
+
+// The amplitude of `other` relative to `reference` on the reference's bins `bins`:
+// sum a/(a + b) / sum b/(a + b) with a, b their S_hat there. The weights 1/(a + b) give each
+// bin's ratio about the same weight (its relative error is about the same in every bin) and
+// treat a and b alike, so that the noise in the weights does not bias a ratio of 1. NaN if a
+// bin is outside `other` or holds a NaN: that must fail the check.
+double pooled_ratio(const Curve& other, const Curve& reference,
+                    const std::vector<std::size_t>& bins) {
+    double numerator = 0.0, denominator = 0.0;
+    for (const std::size_t k : bins) {
+        const double a = interpolate(other.omega_hat, other.s_hat, reference.omega_hat[k]);
+        const double b = reference.s_hat[k];
+        numerator += a / (a + b);
+        denominator += b / (a + b);
+    }
+    return numerator / denominator;
+}
+
+// Delete-one jackknife variance of the estimates `replicates` (one per left-out realization).
+double jackknife_variance(const std::vector<double>& replicates) {
+    const auto n = static_cast<double>(replicates.size());
+    double mean = 0.0, sum = 0.0;
+    for (const double v : replicates) mean += v / n;
+    for (const double v : replicates) sum += (v - mean) * (v - mean);
+    return (n - 1.0) / n * sum;
+}
+
+// The pooled ratio with its error: the two ensembles are independent, each one's jackknife
+// over its realizations carries the correlations between its bins (every bin of a realization
+// shares its record) and with its own K and K_COMz in the normalisation.
+MeanError ratio_with_error(const Ensemble& other, const Ensemble& reference,
+                           const std::vector<std::size_t>& bins, int exponent) {
+    const std::size_t all = other.power.size() + reference.power.size();
+    const Curve a = scaled_spectrum(other, all, exponent),
+                b = scaled_spectrum(reference, all, exponent);
+    std::vector<double> without_other, without_reference;
+    for (std::size_t r = 0; r < other.power.size(); ++r)
+        without_other.push_back(pooled_ratio(scaled_spectrum(other, r, exponent), b, bins));
+    for (std::size_t r = 0; r < reference.power.size(); ++r)
+        without_reference.push_back(pooled_ratio(a, scaled_spectrum(reference, r, exponent), bins));
+    return {pooled_ratio(a, b, bins),
+            std::sqrt(jackknife_variance(without_other) + jackknife_variance(without_reference))};
+}
+
+// The pooled amplitude of each outer g against the middle one on its bins omega_hat in
+// [0.4, 8] (all of them: the jackknife carries their correlations), = 1 within its error; and
+// the power checks, the same ratios with S normalised by (c/g)^2 K_COMz/M instead of
+// (c/g)^3 K_COMz/M (one power of c/g short: expected 2 and 1/2). `rate` for the two ratios.
+std::vector<Check> amplitude_checks(const std::vector<Ensemble>& ensembles, double rate) {
+    const Ensemble& middle = ensembles[1];
+    const Curve reference = scaled_spectrum(middle, middle.power.size(), 3);
+    std::vector<std::size_t> bins;
+    for (std::size_t k = 0; k < reference.omega_hat.size(); ++k)
+        if (reference.omega_hat[k] >= 0.4 && reference.omega_hat[k] <= 8.0) bins.push_back(k);
+    const int dof = static_cast<int>(middle.power.size()) - 1;
+    const double threshold = z_threshold(rate, 2, dof);
+    const std::string note = "sum a/(a+b) / sum b/(a+b) over " + std::to_string(bins.size()) +
+                             " bins; error: delete-one-realization jackknife of each g";
+    std::vector<Check> checks;
+    for (const int exponent : {3, 2})
+        for (const std::size_t other : {0u, 2u}) {
+            const MeanError ratio = ratio_with_error(ensembles[other], middle, bins, exponent);
+            const std::string pair = other == 0 ? "g = 0.005 / 0.01" : "g = 0.02 / 0.01";
+            checks.push_back({exponent == 3
+                                  ? "S_hat amplitude " + pair + " = 1 (pooled over omega_hat)"
+                                  : "POWER S / (c/g)^2 K_COMz/M amplitude " + pair + " = 1",
+                              ratio.mean, ratio.error, 1.0, 0.0, threshold, exponent != 3, note});
+        }
+    return checks;
+}
+
 struct Scaled {
     double gravity = 0.0, c = 0.0;
     std::vector<double> response_omega_hat, chi_real, chi_real_error, chi_imag, chi_imag_error,
@@ -48,6 +172,7 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     const int realizations = full ? 160 : 24;
     const int segments = full ? 8 : 4;
     std::vector<Scaled> scaled;
+    std::vector<Ensemble> ensembles;
     for (const double g : gravities) {
         Scene scene = column_scene("scaling_collapse_g", 200, 100.0, g, 1.0, options.seed + 11);
         const double c_over_g_nominal = std::sqrt(2.0) / g;
@@ -58,6 +183,7 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
             measure_stationary(scene, start, realizations, 10.0 * c_over_g_nominal, 1024, segments,
                                options, "g = " + std::to_string(g));
         result.events += m.events;
+        ensembles.push_back(ensemble_of(g, scene.particles, m));
         Scaled s;
         s.gravity = g;
         s.kinetic = m.kinetic;
@@ -103,7 +229,15 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     // Compare every g with the middle one on omega_hat bins (every second Hann bin: nearly
     // independent) in [0.4, 8], interpolating the other spectrum onto the middle one's bins.
     const Scaled& reference = scaled[1];
-    std::vector<double> z_collapse, z_unscaled;
+    // The power check's frequencies mapped with (c/g)^2 instead of c/g (made equal at the
+    // middle g): each g's omega_hat stretched by its (c/g) / (c/g)_middle, 2 or 1/2.
+    std::vector<std::vector<double>> stretched;
+    for (const Scaled& s : scaled) {
+        stretched.push_back(s.omega_hat);
+        for (double& x : stretched.back())
+            x *= (s.c / s.gravity) / (reference.c / reference.gravity);
+    }
+    std::vector<double> z_collapse, z_unscaled, z_stretched;
     Table table{
         "scaled_spectra", {"omega_hat"}, {}, "S_hat(omega_hat) for each g (the paper's Eq. scps)"};
     for (const Scaled& s : scaled) {
@@ -132,6 +266,11 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
             // Unscaled: S on the same omega_hat bins but normalised with the g = 0.01 scales.
             z_unscaled.push_back((b - reference.s_raw[k]) /
                                  std::hypot(eb, reference.s_raw_error[k]));
+            if (!covers(stretched[other], w)) continue;
+            const double d = interpolate(stretched[other], s.s_hat, w),
+                         ed = interpolate(stretched[other], s.s_hat_error, w);
+            z_stretched.push_back((d - reference.s_hat[k]) /
+                                  std::hypot(ed, reference.s_hat_error[k]));
         }
     }
     result.tables.push_back(table);
@@ -177,12 +316,17 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     }
     result.tables.push_back(chi_table);
 
+    // The three claims share the case's rate; S_hat's half for its shape bin by bin, half for
+    // its pooled amplitudes.
     const double rate = case_false_failure_rate / 3;
     const int dof = realizations - 1;
     result.checks.push_back(worst_z_check("S_hat(omega_hat) collapses for g = 0.005, 0.01, 0.02",
-                                          z_collapse, dof, rate, false));
+                                          z_collapse, dof, rate / 2, false));
     result.checks.push_back(worst_z_check("POWER without the (c/g)^3 K_COMz/M scaling of S",
-                                          z_unscaled, dof, rate, true));
+                                          z_unscaled, dof, rate / 2, true));
+    result.checks.push_back(worst_z_check("POWER omega_hat = omega (c/g)^2 instead of omega c/g",
+                                          z_stretched, dof, rate / 2, true));
+    for (const Check& check : amplitude_checks(ensembles, rate / 2)) result.checks.push_back(check);
     result.checks.push_back(worst_z_check("chi_hat', chi_hat''(omega_hat) collapse for the three g",
                                           z_chi, full ? 799 : 199, rate, false));
     result.checks.push_back(worst_z_check("POWER without the M g^2/c^2 scaling of chi''",
@@ -204,18 +348,27 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     for (const Scaled& s : scaled)
         heights.rows.push_back({s.gravity, s.kinetic.mean, s.kinetic.error, s.height.mean,
                                 s.height.error, offset(s, 1.0)});
+    // The power check's wrong slope: 0.95 moves the pair with g = 0.005 by 5 sigma, only ~8 of
+    // its error (0.3-0.6 sigma by seed), too near the threshold + 3 at some seeds; 0.9 doubles it.
+    const double wrong_slope = 0.9;
     for (const std::size_t other : {0u, 2u}) {
         const Scaled& s = scaled[other];
         z_offset.push_back((offset(s, 1.0) - offset(reference, 1.0)) /
                            std::hypot(offset_error(s, 1.0), offset_error(reference, 1.0)));
-        z_offset_power.push_back((offset(s, 0.95) - offset(reference, 0.95)) /
-                                 std::hypot(offset_error(s, 0.95), offset_error(reference, 0.95)));
+        z_offset_power.push_back(
+            (offset(s, wrong_slope) - offset(reference, wrong_slope)) /
+            std::hypot(offset_error(s, wrong_slope), offset_error(reference, wrong_slope)));
     }
     result.tables.push_back(heights);
     result.checks.push_back(worst_z_check("Z_bar = K_bar/(m g) + const, same const for the three g",
                                           z_offset, dof, rate, false));
     result.checks.push_back(
-        worst_z_check("POWER Z_bar = 0.95 K_bar/(m g) + const", z_offset_power, dof, rate, true));
+        worst_z_check("POWER Z_bar = 0.9 K_bar/(m g) + const", z_offset_power, dof, rate, true));
+    result.notes.push_back(
+        "S_hat's amplitude, each outer g against g = 0.01, pooled over its omega_hat bins in "
+        "[0.4, 8] (sum a/(a+b) / sum b/(a+b)); its error from a delete-one-realization jackknife "
+        "of each g, which carries the correlations of a realization's bins (one record, one K "
+        "and K_COMz normalising them); the bin-by-bin comparison tests the shape");
     result.notes.push_back(
         "r = 1, N_z = 2 (N = 200, L = 100); sample interval (c/g)/28 for every g, Hann segments "
         "of 1024 samples per realization; chi from dg/g = +-0.2 steps (200 per sign and g); the "
