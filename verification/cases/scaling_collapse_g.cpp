@@ -246,7 +246,9 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     }
     for (std::size_t k = 0; k < reference.omega_hat.size(); ++k) {
         const double w = reference.omega_hat[k];
-        if (w > 12.0) break;
+        // Cut by the nominal c/g = 2^1/2/g: omega_hat = 12 falls next to a bin, and the measured
+        // c would make the table's length depend on the trajectory.
+        if (w * std::sqrt(2.0) / reference.c > 12.0) break;
         std::vector<double> row{w};
         for (const Scaled& s : scaled) {
             row.push_back(interpolate(s.omega_hat, s.s_hat, w));
