@@ -101,12 +101,14 @@ ChiSquareSummary fdr_band_statistic(const FdrComparison& fdr, double omega_low, 
 
 namespace {
 
-// chi^2(kappa) = sum (l - kappa r)^2 / (s_l^2 + kappa^2 s_r^2) over the fit's bins.
+// chi^2(kappa) = sum (l - kappa r)^2 / (s_l^2 + kappa^2 s_r^2) over the fit's bins, the errors
+// fdr's, the values `lhs` and `rhs` (fdr's own, or a replicate's).
 double scale_chi_square(const FdrComparison& fdr, const std::vector<std::size_t>& bins,
-                        const std::vector<double>& lhs, double kappa) {
+                        const std::vector<double>& lhs, const std::vector<double>& rhs,
+                        double kappa) {
     double sum = 0.0;
     for (const std::size_t j : bins) {
-        const double residual = lhs[j] - kappa * fdr.rhs[j];
+        const double residual = lhs[j] - kappa * rhs[j];
         sum += residual * residual /
                (fdr.lhs_error[j] * fdr.lhs_error[j] +
                 kappa * kappa * fdr.rhs_error[j] * fdr.rhs_error[j]);
@@ -117,29 +119,30 @@ double scale_chi_square(const FdrComparison& fdr, const std::vector<std::size_t>
 // The kappa of least chi^2: the global minimum on a log grid over 1e-3..1e3, then golden-section
 // refinement between the grid's neighbours (chi^2 need not be convex far from the minimum).
 double minimize_scale(const FdrComparison& fdr, const std::vector<std::size_t>& bins,
-                      const std::vector<double>& lhs) {
+                      const std::vector<double>& lhs, const std::vector<double>& rhs) {
     constexpr int points = 2001;
     constexpr double low = -3.0, high = 3.0; // log10 kappa
     auto kappa_at = [&](int k) { return std::pow(10.0, low + (high - low) * k / (points - 1)); };
     int best = 0;
     double best_value = std::numeric_limits<double>::infinity();
     for (int k = 0; k < points; ++k) {
-        const double value = scale_chi_square(fdr, bins, lhs, kappa_at(k));
+        const double value = scale_chi_square(fdr, bins, lhs, rhs, kappa_at(k));
         if (value < best_value) best_value = value, best = k;
     }
     double a = kappa_at(std::max(best - 1, 0)), b = kappa_at(std::min(best + 1, points - 1));
     const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
     double c = b - ratio * (b - a), d = a + ratio * (b - a);
-    double fc = scale_chi_square(fdr, bins, lhs, c), fd = scale_chi_square(fdr, bins, lhs, d);
+    double fc = scale_chi_square(fdr, bins, lhs, rhs, c),
+           fd = scale_chi_square(fdr, bins, lhs, rhs, d);
     for (int round = 0; round < 100 && b - a > 1e-14 * b; ++round) {
         if (fc < fd) {
             b = d, d = c, fd = fc;
             c = b - ratio * (b - a);
-            fc = scale_chi_square(fdr, bins, lhs, c);
+            fc = scale_chi_square(fdr, bins, lhs, rhs, c);
         } else {
             a = c, c = d, fc = fd;
             d = a + ratio * (b - a);
-            fd = scale_chi_square(fdr, bins, lhs, d);
+            fd = scale_chi_square(fdr, bins, lhs, rhs, d);
         }
     }
     return 0.5 * (a + b);
@@ -172,7 +175,7 @@ FdrScale fit_fdr_scale(const FdrComparison& fdr, double omega_low, double omega_
     for (std::size_t j = 0; j < used.size(); ++j)
         if (used[j]) fit.bins.push_back(j);
     if (fit.bins.empty()) throw std::invalid_argument("fit_fdr_scale: no bin in the band");
-    fit.ratio = minimize_scale(fdr, fit.bins, fdr.lhs);
+    fit.ratio = minimize_scale(fdr, fit.bins, fdr.lhs, fdr.rhs);
     const auto [lhs_part, rhs_part] = scale_variance_parts(fdr, fit.bins, fit.ratio);
     fit.error = std::sqrt(lhs_part + rhs_part);
     return fit;
@@ -186,10 +189,28 @@ double fdr_scale_error(const FdrComparison& fdr, const FdrScale& fit,
     for (const auto& lhs : lhs_replicates) {
         if (lhs.size() != fdr.lhs.size())
             throw std::invalid_argument("fdr_scale_error: a replicate of the wrong length");
-        ratios.push_back(minimize_scale(fdr, fit.bins, lhs));
+        ratios.push_back(minimize_scale(fdr, fit.bins, lhs, fdr.rhs));
     }
     return std::sqrt(jackknife_variance(ratios) +
                      scale_variance_parts(fdr, fit.bins, fit.ratio).second);
+}
+
+double fdr_scale_jackknife_error(const FdrComparison& fdr, const FdrScale& fit,
+                                 const std::vector<std::vector<double>>& lhs_replicates,
+                                 const std::vector<std::vector<double>>& rhs_replicates) {
+    const std::size_t groups = lhs_replicates.size();
+    if (groups < 2 || rhs_replicates.size() != groups)
+        throw std::invalid_argument("fdr_scale_jackknife_error: needs as many (>= 2) replicates "
+                                    "of each side");
+    std::vector<double> ratios;
+    for (std::size_t g = 0; g < groups; ++g) {
+        if (lhs_replicates[g].size() != fdr.lhs.size() ||
+            rhs_replicates[g].size() != fdr.rhs.size())
+            throw std::invalid_argument(
+                "fdr_scale_jackknife_error: a replicate of the wrong length");
+        ratios.push_back(minimize_scale(fdr, fit.bins, lhs_replicates[g], rhs_replicates[g]));
+    }
+    return std::sqrt(jackknife_variance(ratios));
 }
 
 } // namespace gfdr::analysis

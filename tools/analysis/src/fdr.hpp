@@ -74,4 +74,14 @@ FdrScale fit_fdr_scale(const FdrComparison& fdr, double omega_low, double omega_
 double fdr_scale_error(const FdrComparison& fdr, const FdrScale& fit,
                        const std::vector<std::vector<double>>& lhs_replicates);
 
+// The fit's error from delete-one-group replicates of both sides, replicate g of each leaving
+// out group g (each pair refitted with the bins and errors of `fit`): it carries the
+// correlations between the bins of either side and between the sides, which the linearised
+// error and fdr_scale_error's right-side part take as absent. A response estimated through a
+// tapered window has bins anti-correlated at the band's stride (about -0.1 to -0.3 next to the
+// peak of verify r1_equilibrium), so the independent-bin error overstates the fit's spread.
+double fdr_scale_jackknife_error(const FdrComparison& fdr, const FdrScale& fit,
+                                 const std::vector<std::vector<double>>& lhs_replicates,
+                                 const std::vector<std::vector<double>>& rhs_replicates);
+
 } // namespace gfdr::analysis

@@ -4,6 +4,7 @@
 #include "fdr.hpp"
 #include "langevin_closed_form.hpp"
 #include "spectrum.hpp"
+#include "statistics.hpp"
 #include "test_support.hpp"
 
 #include <cmath>
@@ -174,6 +175,109 @@ TEST(FdrScale, ExactRatioAndItsErrorsFromBothSides) {
     EXPECT_THROW(fit_fdr_scale(f, 10.0, 20.0, 1), std::invalid_argument);
     EXPECT_THROW(fdr_scale_error(f, fit, {f.lhs}), std::invalid_argument);
     EXPECT_THROW(fdr_scale_error(f, fit, {f.lhs, {1.0}}), std::invalid_argument);
+}
+
+TEST(FdrScale, JackknifeOfBothSidesIsExactAndCarriesTheirCorrelation) {
+    FdrComparison f;
+    for (int i = 0; i < 6; ++i) {
+        f.angular_frequency.push_back(i);
+        f.rhs.push_back(1.0 + i);
+        f.rhs_error.push_back(0.1);
+        f.lhs.push_back(2.0 * (1.0 + i));
+        f.lhs_error.push_back(0.05);
+        f.z_score.push_back(0.0);
+        f.dof.push_back(10.0);
+    }
+    const FdrScale fit = fit_fdr_scale(f, 1.0, 5.0, 2);
+    // Replicate g: lhs times a_g, rhs times b_g, so kappa_g = 2 a_g / b_g exactly.
+    auto replicates = [](const std::vector<double>& side, const std::vector<double>& factors) {
+        std::vector<std::vector<double>> out;
+        for (const double factor : factors) {
+            out.push_back(side);
+            for (double& v : out.back()) v *= factor;
+        }
+        return out;
+    };
+    const std::vector<double> ones(4, 1.0), wobble{1.01, 0.99, 1.01, 0.99};
+    // Only the left side varies: (G-1)/G sum (k_g - mean)^2 = 3/4 * 4 * (0.02)^2.
+    EXPECT_TRUE(test::within(
+        fdr_scale_jackknife_error(f, fit, replicates(f.lhs, wobble), replicates(f.rhs, ones)),
+        std::sqrt(3.0) * 0.02, 1e-9, "left side only"));
+    // Both sides move together (one factor common to a group's two sides): kappa never moves.
+    EXPECT_TRUE(test::within(
+        fdr_scale_jackknife_error(f, fit, replicates(f.lhs, wobble), replicates(f.rhs, wobble)),
+        0.0, 1e-9, "correlated sides"));
+    EXPECT_THROW(fdr_scale_jackknife_error(f, fit, {f.lhs}, {f.rhs}), std::invalid_argument);
+    EXPECT_THROW(fdr_scale_jackknife_error(f, fit, replicates(f.lhs, wobble), {f.rhs, f.rhs}),
+                 std::invalid_argument);
+    EXPECT_THROW(fdr_scale_jackknife_error(f, fit, {f.lhs, {1.0}}, {f.rhs, f.rhs}),
+                 std::invalid_argument);
+}
+
+TEST(FdrScale, JackknifeMatchesTheSpreadWhenTheBinsAreAntiCorrelated) {
+    // 300 bands of 12 bins from 32 groups each; each group's right side has noise
+    // x_j = n_j - 0.3 (n_{j-1} + n_{j+1}) (neighbours correlated -0.51, as a tapered response
+    // window makes them). The fitted ratio's spread matches the mean jackknife error over the
+    // groups within 15%; the linearised error, which takes the bins as independent, is more
+    // than 1.5 times the spread.
+    std::mt19937_64 generator(2027);
+    auto normal = [&] { // Box-Muller: the same numbers with any standard library
+        const double u = (static_cast<double>(generator() >> 11) + 0.5) * 0x1p-53;
+        const double v = static_cast<double>(generator() >> 11) * 0x1p-53;
+        return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
+    };
+    constexpr int trials = 300, groups = 32, bins = 12;
+    double sum = 0.0, sum2 = 0.0, jackknife = 0.0, linearised = 0.0;
+    for (int t = 0; t < trials; ++t) {
+        std::vector<std::vector<double>> lhs(groups), rhs(groups);
+        for (int g = 0; g < groups; ++g) {
+            std::vector<double> n(bins + 2);
+            for (double& v : n) v = normal();
+            for (int j = 0; j < bins; ++j) {
+                const double truth = 1.0 + 0.5 * j;
+                lhs[g].push_back(truth * (1.0 + 0.02 * normal()));
+                rhs[g].push_back(truth * (1.0 + 0.1 * (n[j + 1] - 0.3 * (n[j] + n[j + 2]))));
+            }
+        }
+        auto mean_without = [&](const std::vector<std::vector<double>>& side, int left_out) {
+            std::vector<double> mean(bins, 0.0);
+            for (int g = 0; g < groups; ++g)
+                if (g != left_out)
+                    for (int j = 0; j < bins; ++j)
+                        mean[j] += side[g][j] / (groups - (left_out < groups ? 1 : 0));
+            return mean;
+        };
+        FdrComparison f;
+        f.lhs = mean_without(lhs, groups);
+        f.rhs = mean_without(rhs, groups);
+        std::vector<std::vector<double>> lhs_replicates, rhs_replicates;
+        for (int g = 0; g < groups; ++g) {
+            lhs_replicates.push_back(mean_without(lhs, g));
+            rhs_replicates.push_back(mean_without(rhs, g));
+        }
+        for (int j = 0; j < bins; ++j) {
+            f.angular_frequency.push_back(j);
+            std::vector<double> l, r;
+            for (int g = 0; g < groups; ++g) {
+                l.push_back(lhs_replicates[g][j]);
+                r.push_back(rhs_replicates[g][j]);
+            }
+            f.lhs_error.push_back(std::sqrt(jackknife_variance(l)));
+            f.rhs_error.push_back(std::sqrt(jackknife_variance(r)));
+            f.z_score.push_back(0.0);
+            f.dof.push_back(groups - 1.0);
+        }
+        const FdrScale fit = fit_fdr_scale(f, 0.0, bins - 1.0, 1);
+        sum += fit.ratio;
+        sum2 += fit.ratio * fit.ratio;
+        jackknife += fdr_scale_jackknife_error(f, fit, lhs_replicates, rhs_replicates) / trials;
+        linearised += fit.error / trials;
+    }
+    const double mean = sum / trials, spread = std::sqrt(sum2 / trials - mean * mean);
+    EXPECT_TRUE(test::within(spread / jackknife, 1.0, 0.15, "spread / jackknife error"));
+    EXPECT_GT(linearised, 1.5 * spread);
+    std::printf("[ stats    ] spread %.4f, mean jackknife error %.4f, mean linearised error %.4f\n",
+                spread, jackknife, linearised);
 }
 
 TEST(FdrScale, UnbiasedAndCalibratedWhenBothSidesAreNoisy) {
