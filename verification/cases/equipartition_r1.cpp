@@ -121,7 +121,9 @@ CaseResult equipartition_r1(const CaseOptions& options) {
     // N_z = 10 at g = 0.05: area fraction ~0.3 near the wall, scale height 20.
     const int n = 200;
     const Scene scene = column_scene("equipartition_r1", n, 20.0, 0.05, 1.0, options.seed);
-    const int realizations = full ? 96 : 24;
+    // Quick: enough realizations that K resolves a 2% error of the temperature (the power
+    // check at 0.98 T0 below) with the design margin.
+    const int realizations = full ? 96 : 64;
     const int velocity_bins = 40;
     const double velocity_bin_width = 0.25;
     EnsemblePlan plan{
@@ -170,6 +172,11 @@ CaseResult equipartition_r1(const CaseOptions& options) {
     hist.insert(hist.end(), m.vz_hist_z.begin(), m.vz_hist_z.end());
     result.checks.push_back(
         worst_z_check("Maxwellian P(vx), P(vz): every velocity bin", hist, dof, rate, false));
+    // The r = 1 data against a 2% colder column: the resolution of the K check itself.
+    const double cold = 0.98;
+    result.checks.push_back({"POWER K = 0.98 (1 - 1/(2N)) k_B T0 on the r = 1 data", m.kinetic.mean,
+                             m.kinetic.error, cold * (1.0 - 0.5 / n), 0.0, t1, true,
+                             "a 2% wrong temperature must fail"});
     result.checks.push_back({"POWER r = 0.98 column: K = 1 - 1/(2N)", p.kinetic.mean,
                              p.kinetic.error, 1.0 - 0.5 / n, 0.0, tp, true,
                              "the r = 1 expectation applied to r = 0.98 must fail"});
