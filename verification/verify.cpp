@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -50,14 +51,29 @@ const char* verdict(const Check& c) {
     return c.passed() ? "PASS" : "FAIL";
 }
 
+// measured +- error (+- systematic), to three significant digits of the error (the files keep
+// every digit).
+std::string measured_text(const Check& c) {
+    if (!(c.error > 0.0) || !std::isfinite(c.error))
+        return number(c.measured) + " +- " + number(c.error);
+    const int decimals = std::max(0, 2 - static_cast<int>(std::floor(std::log10(c.error))));
+    char buffer[96];
+    if (c.systematic > 0.0)
+        std::snprintf(buffer, sizeof buffer, "%.*f +- %.*f +- %.*f sys", decimals, c.measured,
+                      decimals, c.error, decimals, c.systematic);
+    else
+        std::snprintf(buffer, sizeof buffer, "%.*f +- %.*f", decimals, c.measured, decimals,
+                      c.error);
+    return buffer;
+}
+
 void print_table(const CaseResult& result) {
-    std::printf("%-62s %24s %12s %9s %7s  %s\n", "quantity", "measured +- error", "expected", "z",
+    std::printf("%-62s %30s %12s %9s %7s  %s\n", "quantity", "measured +- error", "expected", "z",
                 "|z|max", "result");
-    for (const Check& c : result.checks) {
-        const std::string measured = number(c.measured) + " +- " + number(c.error);
-        std::printf("%-62s %24s %12s %9.3f %7.3f  %s\n", c.quantity.c_str(), measured.c_str(),
-                    number(c.expected).c_str(), c.z(), c.threshold, verdict(c));
-    }
+    for (const Check& c : result.checks)
+        std::printf("%-62s %30s %12s %9.3f %7.3f  %s\n", c.quantity.c_str(),
+                    measured_text(c).c_str(), number(c.expected).c_str(), c.z(), c.threshold,
+                    verdict(c));
 }
 
 } // namespace
