@@ -40,7 +40,7 @@ set(golden_args_scaling_collapse_g --error-blocks 24 --skip omega_hat --skip Z_m
 # One row per realization: no error, and another trajectory's realizations are other samples.
 set(golden_args_steady_state_balance --error-blocks 24 --skip wall_force --skip injected_power
     --skip dissipated_power)
-set(golden_args_stability --error-blocks 48 --skip first_order_nonlinearity)
+set(golden_args_stability --error-blocks 48)
 foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_g steady_state_balance stability)
   add_test(NAME verify_${case}
     COMMAND verify --case ${case} --quiet --threads 2 --out ${CMAKE_BINARY_DIR}/verify/${case})

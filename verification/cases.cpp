@@ -28,8 +28,8 @@ const std::vector<CaseInfo>& all_cases() {
          "4x the realizations and 4x the record of quick: ~8e8 events, ~4 CPU minutes",
          steady_state_balance},
         {"stability",
-         "collapse caught by the watchdog without TC, insensitive to t_c with it; response "
-         "linearity vs dg/g",
+         "collapse caught by the watchdog without TC, insensitive to t_c with it; at r = 1 the "
+         "+-0.1 step average matches the FDR, one sign of a 0.3 step does not",
          "4x the TC realizations, 1200 step realizations per sign at dg/g = 0.01, 0.1, 0.3: ~3e9 "
          "events, ~15 CPU minutes",
          stability},

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 namespace gfdr::verify {
@@ -14,6 +15,16 @@ EngineState equilibrate(const Scene& scene, double time) {
     Engine engine(scene);
     engine.advance_to(time);
     return engine.state();
+}
+
+std::vector<EngineState> branch_states(const Scene& scene, double time, int count, double spacing) {
+    Engine engine(scene);
+    std::vector<EngineState> states;
+    for (int k = 0; k < count; ++k) {
+        engine.advance_to(time + static_cast<double>(k) * spacing);
+        states.push_back(engine.state());
+    }
+    return states;
 }
 
 Realization run_realization(const EnsemblePlan& plan, const EngineState& start, int index) {
@@ -65,6 +76,13 @@ Realization run_realization(const EnsemblePlan& plan, const EngineState& start, 
 
 std::vector<Realization> run_ensemble(const EnsemblePlan& plan, const EngineState& start,
                                       const std::function<void(int, int)>& progress) {
+    return run_ensemble(plan, std::vector<EngineState>{start}, progress);
+}
+
+std::vector<Realization> run_ensemble(const EnsemblePlan& plan,
+                                      const std::vector<EngineState>& starts,
+                                      const std::function<void(int, int)>& progress) {
+    if (starts.empty()) throw std::invalid_argument("run_ensemble: no state to branch from");
     std::vector<Realization> results(static_cast<std::size_t>(plan.realizations));
     std::atomic<int> next{0}, done{0};
     std::exception_ptr failure;
@@ -72,7 +90,8 @@ std::vector<Realization> run_ensemble(const EnsemblePlan& plan, const EngineStat
     auto worker = [&] {
         for (int k; (k = next++) < plan.realizations;) {
             try {
-                results[static_cast<std::size_t>(k)] = run_realization(plan, start, k);
+                results[static_cast<std::size_t>(k)] =
+                    run_realization(plan, starts[static_cast<std::size_t>(k) % starts.size()], k);
             } catch (...) {
                 std::lock_guard lock(failure_mutex);
                 if (!failure) failure = std::current_exception();

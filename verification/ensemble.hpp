@@ -41,12 +41,22 @@ struct EnsemblePlan {
 // state (the stationary state the realizations branch from).
 EngineState equilibrate(const Scene& scene, double time);
 
+// `count` branch states along one trajectory of the base scene: the first is equilibrate(scene,
+// time), each next one `spacing` later. Realizations branching from one state share what the
+// state's slow fluctuations leave after their decorrelation; states further apart than the
+// column's memory make groups of realizations (one group per state) independent.
+std::vector<EngineState> branch_states(const Scene& scene, double time, int count, double spacing);
+
 // Realization `index` of the plan: branches from `start` with its own wall streams, decorrelates,
 // records. Depends only on (plan, start, index), never on which thread or process runs it.
 Realization run_realization(const EnsemblePlan& plan, const EngineState& start, int index);
 
 // Calls progress(done, total) from a reporting thread while realizations run.
 std::vector<Realization> run_ensemble(const EnsemblePlan& plan, const EngineState& start,
+                                      const std::function<void(int, int)>& progress = {});
+// The same with realization `index` branching from starts[index % starts.size()].
+std::vector<Realization> run_ensemble(const EnsemblePlan& plan,
+                                      const std::vector<EngineState>& starts,
                                       const std::function<void(int, int)>& progress = {});
 
 } // namespace gfdr::verify

@@ -47,5 +47,33 @@ TEST(Ensemble, RealizationSamplesFallOnTheirGridWhateverTheSavedState) {
     }
 }
 
+TEST(Ensemble, BranchStatesLieOnOneTrajectory) {
+    const auto states = branch_states(column(), 7.3, 3, 2.0);
+    ASSERT_EQ(states.size(), 3u);
+    EXPECT_EQ(states[0].x, equilibrate(column(), 7.3).x);
+    // The third is the base trajectory at 7.3 + 2 * 2.0, reached in one go.
+    EXPECT_EQ(states[2].x, equilibrate(column(), 11.3).x);
+    EXPECT_NE(states[1].x, states[0].x);
+}
+
+TEST(Ensemble, RealizationsBranchFromTheirGroupsState) {
+    const auto states = branch_states(column(), 7.3, 2, 2.0);
+    EnsemblePlan plan;
+    plan.scene = column();
+    plan.realizations = 4;
+    plan.decorrelation = 1.1;
+    plan.record = 2.0;
+    plan.threads = 2;
+    const auto runs = run_ensemble(plan, states);
+    ASSERT_EQ(runs.size(), 4u);
+    for (int k = 0; k < 4; ++k) {
+        const Realization alone = run_realization(plan, states[static_cast<std::size_t>(k) % 2], k);
+        EXPECT_EQ(runs[static_cast<std::size_t>(k)].counts_end.events, alone.counts_end.events)
+            << k;
+        EXPECT_EQ(runs[static_cast<std::size_t>(k)].samples.back().Z, alone.samples.back().Z) << k;
+    }
+    EXPECT_THROW(run_ensemble(plan, std::vector<EngineState>{}), std::invalid_argument);
+}
+
 } // namespace
 } // namespace gfdr::verify

@@ -236,6 +236,7 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
                 if (m.imag_replicates.size() < groups) m.imag_replicates.emplace_back(imag.size());
                 for (std::size_t k = 0; k < imag.size(); ++k)
                     m.imag_replicates[g][k] += 0.5 * imag[k];
+                (sign > 0 ? m.plus_imag_replicates : m.minus_imag_replicates).push_back(imag);
             }
     }
     m.response = m.plus;

@@ -54,6 +54,8 @@ struct ResponseMeasurement {
     // the whole reduction again without that group (control variates and Z_bar included): for
     // tests that carry the correlations between frequencies and with the stationary side.
     std::vector<std::vector<double>> imag_replicates;
+    // The same for chi'' of `plus` and of `minus` alone (imag_replicates is their half-sum).
+    std::vector<std::vector<double>> plus_imag_replicates, minus_imag_replicates;
     double events = 0.0;
 };
 

@@ -93,6 +93,8 @@ TEST(ReduceResponse, EachReplicateIsTheWholeReductionWithoutItsGroup) {
     const ResponseMeasurement m =
         reduce_response(step_scene(), 0.1, plus, minus, 32.0, step_grid, heights, groups);
     ASSERT_EQ(m.imag_replicates.size(), groups);
+    ASSERT_EQ(m.plus_imag_replicates.size(), groups);
+    ASSERT_EQ(m.minus_imag_replicates.size(), groups);
     for (std::size_t g = 0; g < groups; ++g) {
         auto others = heights;
         others.erase(others.begin() + static_cast<std::ptrdiff_t>(g));
@@ -105,9 +107,15 @@ TEST(ReduceResponse, EachReplicateIsTheWholeReductionWithoutItsGroup) {
                         1e-12 * std::fabs(alone.response.imag_part[k]))
                 << "group " << g << ", bin " << k;
             EXPECT_NE(m.imag_replicates[g][k], m.response.imag_part[k]);
+            // Each sign's replicate is that sign's chi'' without the group.
+            EXPECT_NEAR(m.plus_imag_replicates[g][k], alone.plus.imag_part[k],
+                        1e-12 * std::fabs(alone.plus.imag_part[k]));
+            EXPECT_NEAR(m.minus_imag_replicates[g][k], alone.minus.imag_part[k],
+                        1e-12 * std::fabs(alone.minus.imag_part[k]));
         }
     }
     EXPECT_TRUE(reduce(12, 0).imag_replicates.empty());
+    EXPECT_TRUE(reduce(12, 0).plus_imag_replicates.empty());
 }
 
 TEST(ReduceResponse, GroupedStepsNeedAStationaryHeightPerGroup) {
