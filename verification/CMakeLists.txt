@@ -43,7 +43,7 @@ set(golden_args_scaling_collapse_g --error-blocks 24 --skip omega_hat --skip Z_m
     --edge-nan --kurtosis S_hat_=4.5)
 # The checks' systematic is estimated from the run (compared as contact.tsv's *_bias columns).
 set(golden_args_steady_state_balance --error-blocks 24 --skip systematic)
-set(golden_args_stability --error-blocks 48 --skip first_order_nonlinearity)
+set(golden_args_stability --error-blocks 48)
 foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_g steady_state_balance stability)
   add_test(NAME verify_${case}
     COMMAND verify --case ${case} --quiet --threads 2 --out ${CMAKE_BINARY_DIR}/verify/${case})
