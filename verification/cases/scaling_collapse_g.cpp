@@ -350,8 +350,9 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     for (const Scaled& s : scaled)
         heights.rows.push_back({s.gravity, s.kinetic.mean, s.kinetic.error, s.height.mean,
                                 s.height.error, offset(s, 1.0)});
-    // The power check's wrong slope: 0.95 moves the pair with g = 0.005 by 5 sigma, only ~8 of
-    // its error (0.3-0.6 sigma by seed), too near the threshold + 3 at some seeds; 0.9 doubles it.
+    // The power check's wrong slope: 0.95 moves the pair with g = 0.005 apart by 5 disk
+    // diameters, only ~8 times the error of the difference (Z_bar's at g = 0.005 is 0.3 to 0.6
+    // diameters by seed), too near the threshold + 3 at some seeds; 0.9 doubles it.
     const double wrong_slope = 0.9;
     for (const std::size_t other : {0u, 2u}) {
         const Scaled& s = scaled[other];
