@@ -67,7 +67,8 @@ endforeach()
 gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp ensemble_test.cpp
   LIBS gfdr_measure
   LABELS unit)
-gfdr_add_gtest(check_unit_tests SOURCES check_test.cpp LIBS gfdr_measure LABELS unit)
+gfdr_add_gtest(check_unit_tests SOURCES check_test.cpp cases/barometric_rate_test.cpp
+  LIBS gfdr_measure LABELS unit)
 
 # Known answers of the FDR chain (fdr_reduction.hpp) on synthetic two-bath campaigns.
 gfdr_add_gtest(fdr_known_answer_test

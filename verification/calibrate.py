@@ -3,7 +3,7 @@
 check fails against the false-failure rate its threshold was designed for.
 
 Run:        calibrate.py --verify PATH --cases all|NAME[,NAME] --seeds N [--first-seed S]
-                         --out DIR [--threads T] [--dry-run]
+                         --out DIR [--threads T] [--prune] [--dry-run]
                          [--markdown F --json F [--fail-on-violations]]
 Summarize:  calibrate.py --summarize DIR --markdown F --json F [--fail-on-violations]
 
@@ -99,7 +99,18 @@ class Interrupted(Exception):
     pass
 
 
-def run_seed(verify, out, case, seed, threads, scale):
+KEPT_FILES = ("run.json", "summary.json", "checks.tsv")  # what the summary reads (--prune)
+
+
+def prune(directory):
+    """Removes everything but KEPT_FILES from a seed folder (tables, plots, logs)."""
+    for name in os.listdir(directory):
+        if name not in KEPT_FILES:
+            path = os.path.join(directory, name)
+            shutil.rmtree(path) if os.path.isdir(path) else os.remove(path)
+
+
+def run_seed(verify, out, case, seed, threads, scale, keep_only_checks=False):
     """Runs one seed into a temporary folder, renames it when complete. Returns its run.json."""
     final = seed_dir(out, case, seed)
     tmp = final + ".partial"
@@ -144,6 +155,8 @@ def run_seed(verify, out, case, seed, threads, scale):
             shutil.rmtree(tmp, ignore_errors=True)
             raise RuntimeError("verify --case %s --seed %d: %s" % (case, seed, problem))
     write_json_atomically(os.path.join(tmp, "run.json"), run)
+    if keep_only_checks:
+        prune(tmp)
     os.rename(tmp, final)
     return run
 
@@ -226,7 +239,7 @@ def command_run(args):
     start = time.monotonic()
     try:
         for k, (case, seed) in enumerate(todo):
-            run = run_seed(verify, args.out, case, seed, args.threads, args.scale)
+            run = run_seed(verify, args.out, case, seed, args.threads, args.scale, args.prune)
             measured[case].append(run["wall_time_s"])
             for c in cases:
                 if measured[c]:
@@ -795,6 +808,8 @@ def main(argv=None):
     parser.add_argument("--out", help="calibration folder (one subfolder per case and seed)")
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--scale", default="quick", choices=["quick", "full"])
+    parser.add_argument("--prune", action="store_true",
+                        help="keep only run.json, summary.json and checks.tsv of each seed")
     parser.add_argument("--dry-run", action="store_true", help="print the planned cost, run nothing")
     parser.add_argument("--summarize", metavar="DIR", help="summarize DIR, run nothing")
     parser.add_argument("--markdown", help="write the summary as Markdown here")

@@ -277,6 +277,7 @@ if seed == int(os.environ.get("FAKE_BAD_SEED", "-1")):
 time.sleep(float(os.environ.get("FAKE_SLEEP", "0")))
 out = opt["--out"]
 os.makedirs(out, exist_ok=True)
+open(os.path.join(out, "table.tsv"), "w").write("x\n1\n")  # what --prune removes
 passed = seed % 200 != 101
 z = 1.0 if passed else 9.0
 with open(os.path.join(out, "checks.tsv"), "w") as handle:
@@ -349,6 +350,14 @@ class Runner(unittest.TestCase):
             self.assertEqual(json.load(handle)["fake_a"]["seeds"], [1, 101, 201, 301])
         summary = calibrate.summarize(self.out)
         self.assertEqual(summary["cases"][0]["checks"][0]["failures"], 2)  # seeds 101 and 301
+
+    def test_prune_keeps_what_the_summary_reads(self):
+        rc, err = self.run_calibrate("--seeds", "2", "--prune")
+        self.assertEqual(rc, 0, err)
+        for folder in self.folders():
+            self.assertEqual(sorted(os.listdir(os.path.join(self.out, "fake_a", folder))),
+                             ["checks.tsv", "run.json", "summary.json"])
+        self.assertEqual(calibrate.summarize(self.out)["cases"][0]["checks"][0]["failures"], 1)
 
     def test_interrupted(self):
         env = dict(self.env, FAKE_SLEEP="1.0")

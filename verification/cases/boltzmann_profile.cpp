@@ -4,7 +4,9 @@
 #include "../cases.hpp"
 #include "../ensemble.hpp"
 #include "../hard_disk_eos.hpp"
+#include "barometric_rate.hpp"
 #include "column_scenes.hpp"
+#include "statistics.hpp"
 #include "statistics_helpers.hpp"
 
 #include <cmath>
@@ -31,6 +33,18 @@ std::vector<std::vector<double>> bin_densities(const std::vector<Realization>& e
     return out;
 }
 
+// The mean over realizations of bin densities, leaving out row `left_out` (none if it is out
+// of range).
+std::vector<double> mean_profile(const std::vector<std::vector<double>>& rows,
+                                 std::size_t left_out) {
+    std::vector<double> mean(rows.front().size(), 0.0);
+    const double count = static_cast<double>(rows.size() - (left_out < rows.size() ? 1 : 0));
+    for (std::size_t r = 0; r < rows.size(); ++r)
+        if (r != left_out)
+            for (std::size_t b = 0; b < mean.size(); ++b) mean[b] += rows[r][b] / count;
+    return mean;
+}
+
 } // namespace
 
 CaseResult boltzmann_profile(const CaseOptions& options) {
@@ -38,57 +52,52 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
     CaseResult result;
 
     // (a) Dilute column: N_z = 0.25, area fraction at the wall ~ N_z (pi/4) m g / k_B T0 = 0.01.
-    // The barometric slope is fitted between 1 and 5 scale heights, where phi < 0.004: the
-    // non-ideal correction to the local slope, ~2 phi, is below 1% there and is estimated from
-    // the hydrostatic profile (stated as a systematic).
+    // The decay rate m g / k_B T0 is measured between 1 and 5 scale heights (phi < 0.004) from
+    // the mean height there of the ensemble-mean profile (barometric_rate.hpp: linear in the
+    // counts, so no bias from taking logarithms of noisy bins), with a delete-one-realization
+    // jackknife error. The expectation is the same estimator applied to the hydrostatic hard-disk
+    // profile: its non-ideal correction (~2 phi) is part of the prediction, and the systematic
+    // allows 10% of that correction for the equation of state's own error.
     const double g_dilute = 0.05, scale_height = 1.0 / g_dilute;
     Scene dilute = profile_scene(25, 100.0, g_dilute, options.seed);
-    const int dilute_realizations = full ? 128 : 32;
+    const int dilute_realizations = full ? 256 : 128;
     EnsemblePlan plan{dilute, dilute_realizations, 400.0, full ? 20000.0 : 5000.0, true, 0,
                       0.25,   options.threads};
     const EngineState dilute_start = equilibrate(dilute, 2000.0);
     const auto dilute_runs = run_ensemble(
         plan, dilute_start, [&](int d, int t) { report_progress(options, "dilute column", d, t); });
-    // Slope of ln n(z) by weighted least squares per realization, over bins in [1, 5] scale
-    // heights.
-    auto slope_of = [&](const std::vector<double>& density) {
-        double sw = 0, sz = 0, sy = 0, szz = 0, szy = 0;
-        for (std::size_t b = 0; b < density.size(); ++b) {
-            const double z = (b + 0.5) * dilute.profile_bin_width;
-            if (z < 0.5 + scale_height || z > 0.5 + 5 * scale_height || density[b] <= 0) continue;
-            const double w = density[b]; // Poisson weights: var(ln n) ~ 1/n
-            const double y = std::log(density[b]);
-            sw += w;
-            sz += w * z;
-            sy += w * y;
-            szz += w * z * z;
-            szy += w * z * y;
-        }
-        return (sw * szy - sz * sy) / (sw * szz - sz * sz);
+    const double window_low = 0.5 + scale_height, window_high = 0.5 + 5 * scale_height;
+    auto rate_of = [&](const std::vector<double>& density) {
+        return barometric_rate(density, dilute.profile_bin_width, window_low, window_high);
     };
     const std::size_t dilute_bins =
         static_cast<std::size_t>(6 * scale_height / dilute.profile_bin_width);
-    std::vector<double> slopes;
-    for (const auto& row : bin_densities(dilute_runs, dilute_bins))
-        slopes.push_back(-slope_of(row));
-    const MeanError inverse_length = mean_error(slopes);
-    // Systematic: the same fit applied to the hydrostatic (hard-disk) profile vs the ideal one.
+    const auto dilute_rows = bin_densities(dilute_runs, dilute_bins);
+    std::vector<double> replicates;
+    for (std::size_t left_out = 0; left_out < dilute_rows.size(); ++left_out)
+        replicates.push_back(rate_of(mean_profile(dilute_rows, left_out)));
+    const double inverse_length = rate_of(mean_profile(dilute_rows, dilute_rows.size()));
+    const double inverse_length_error = std::sqrt(analysis::jackknife_variance(replicates));
     std::vector<double> edges;
     for (std::size_t b = 0; b <= dilute_bins; ++b) edges.push_back(b * dilute.profile_bin_width);
-    const double hydro_slope =
-        -slope_of(hydrostatic_bin_density(dilute.particles / dilute.width, 1.0, g_dilute, edges));
-    const double systematic = std::fabs(hydro_slope - g_dilute);
+    auto hydrostatic_rate = [&](double temperature, bool ideal) {
+        return rate_of(hydrostatic_bin_density(dilute.particles / dilute.width, temperature,
+                                               g_dilute, edges, ideal));
+    };
+    const double expected = hydrostatic_rate(1.0, false);
+    const double systematic = 0.1 * std::fabs(expected - hydrostatic_rate(1.0, true));
 
     const int dof = dilute_realizations - 1;
     const double threshold = z_threshold(case_false_failure_rate / 2, 1, dof);
-    result.checks.push_back({"dilute: barometric m g / k_B T0 from ln n(z) [1/sigma]",
-                             inverse_length.mean, inverse_length.error, g_dilute, systematic,
-                             threshold, false,
-                             "slope between 1 and 5 scale heights; error from " +
+    result.checks.push_back({"dilute: barometric m g / k_B T0 from the mean height [1/sigma]",
+                             inverse_length, inverse_length_error, expected, systematic, threshold,
+                             false,
+                             "1 to 5 scale heights; expectation: the same estimator on the "
+                             "hydrostatic hard-disk profile; jackknife over " +
                                  std::to_string(dilute_realizations) + " realizations"});
-    result.checks.push_back({"POWER dilute: same slope against T = 0.95 T0", inverse_length.mean,
-                             inverse_length.error, g_dilute / 0.95, systematic, threshold, true,
-                             "a 5% wrong temperature must fail"});
+    result.checks.push_back({"POWER dilute: same rate against T = 0.95 T0", inverse_length,
+                             inverse_length_error, hydrostatic_rate(0.95, false), systematic,
+                             threshold, true, "a 5% wrong temperature must fail"});
 
     // (b) Denser column: N_z = 20 at g = 0.02: area fraction ~0.3 at the wall.
     const double g_dense = 0.02;
@@ -150,7 +159,6 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
                        {"z_sigma", "density_measured", "density_error", "density_barometric"},
                        {},
                        "number density [1/sigma^2] of the N_z = 0.25 column at g = 0.05, r = 1"};
-    const auto dilute_rows = bin_densities(dilute_runs, dilute_bins);
     const auto ideal =
         hydrostatic_bin_density(dilute.particles / dilute.width, 1.0, g_dilute, edges, true);
     for (std::size_t b = 0; b < dilute_bins; ++b) {
@@ -161,9 +169,10 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
             {(b + 0.5) * dilute.profile_bin_width, m.mean, m.error, ideal[b]});
     }
     result.tables.push_back(dilute_table);
-    result.notes.push_back(
-        "systematic of the dilute slope (hard-disk vs ideal profile, same fit): " +
-        std::to_string(systematic) + " / sigma");
+    result.notes.push_back("dilute rate: hard-disk hydrostatic expectation " +
+                           std::to_string(expected) +
+                           " / sigma (ideal gas: " + std::to_string(g_dilute) + "); systematic " +
+                           std::to_string(systematic) + " / sigma");
     result.notes.push_back(
         "dense column: bins below 4 sigma (wall layering) and above the 2% density level excluded; "
         "Henderson EOS accurate to a few 0.1% at phi < 0.35 (its effect on the profile is below "

@@ -6,6 +6,7 @@
 // with a constant that is the same for every g to the same order.
 #include "column_scenes.hpp"
 #include "fdr_measurement.hpp"
+#include "statistics.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -101,15 +102,6 @@ double pooled_ratio(const Curve& other, const Curve& reference,
     return numerator / denominator;
 }
 
-// Delete-one jackknife variance of the estimates `replicates` (one per left-out realization).
-double jackknife_variance(const std::vector<double>& replicates) {
-    const auto n = static_cast<double>(replicates.size());
-    double mean = 0.0, sum = 0.0;
-    for (const double v : replicates) mean += v / n;
-    for (const double v : replicates) sum += (v - mean) * (v - mean);
-    return (n - 1.0) / n * sum;
-}
-
 // The pooled ratio with its error: the two ensembles are independent, each one's jackknife
 // over its realizations carries the correlations between its bins (every bin of a realization
 // shares its record) and with its own K and K_COMz in the normalisation.
@@ -123,8 +115,8 @@ MeanError ratio_with_error(const Ensemble& other, const Ensemble& reference,
         without_other.push_back(pooled_ratio(scaled_spectrum(other, r, exponent), b, bins));
     for (std::size_t r = 0; r < reference.power.size(); ++r)
         without_reference.push_back(pooled_ratio(a, scaled_spectrum(reference, r, exponent), bins));
-    return {pooled_ratio(a, b, bins),
-            std::sqrt(jackknife_variance(without_other) + jackknife_variance(without_reference))};
+    return {pooled_ratio(a, b, bins), std::sqrt(analysis::jackknife_variance(without_other) +
+                                                analysis::jackknife_variance(without_reference))};
 }
 
 // The pooled amplitude of each outer g against the middle one on its bins omega_hat in
