@@ -1,14 +1,14 @@
 // golden-diff NEW OLD [--mode statistical|tolerance|exact] [--abs A] [--rel R]
 //             [--tolerance COLUMN=ABS,REL]... [--skip COLUMN]... [--partner COLUMN=ERROR]...
 //             [--z-false-rate P] [--error-blocks R] [--kurtosis PREFIX=K]... [--edge-nan]
+//             [--rows-per-dof PREFIX=K]... [--chi2-report]
 // Compares every .tsv table of the folder (or file) OLD with the same table in NEW, row by row
 // and column by column, and names each difference. Modes:
 //  exact        the cells must be the same text (bit-identical runs within one build);
 //  tolerance    |new - old| <= abs + rel |old| per column (defaults --abs/--rel, or per column);
 //  statistical  a column X with a partner X_error ("measured": "error", A_measured: A_error) by
-//               z = (new - old)/sqrt(e_new^2 + e_old^2) against a threshold for the stated total
-//               false-failure rate over all such cells (Bonferroni); with --error-blocks R the
-//               partner X_error itself is compared as an estimate of a standard error from R
+//               z = (new - old)/sqrt(e_new^2 + e_old^2); with --error-blocks R the partner
+//               X_error itself is compared as an estimate of a standard error from R
 //               independent blocks (relative sampling error 1/sqrt(2(R-1)), on log(e_new/e_old));
 //               --kurtosis PREFIX=K: the block values behind error columns whose name starts
 //               with PREFIX have kurtosis K (3 is Gaussian, the default; a spectrum averaged
@@ -16,6 +16,15 @@
 //               error estimate then spreads by sqrt((K-1)/(4(R-1))) instead of 1/sqrt(2(R-1));
 //               without it, and for every other column, as tolerance. So a run whose trajectory
 //               differs (another compiler, CPU or seed) passes where its statistics agree.
+//               Two tests share the total false-failure rate (--z-false-rate) equally: every
+//               cell's |z| against a Bonferroni threshold over all statistical cells, and every
+//               statistical column's sum of z^2 against chi^2 with one degree of freedom per
+//               row (Bonferroni over the columns), which a coherent shift of a whole profile
+//               by a fraction of its errors fails (not in a checks table, whose rows are
+//               different quantities). --rows-per-dof PREFIX=K: in columns starting
+//               with PREFIX neighbouring rows are correlated over about K rows (a smoothed or
+//               cumulative curve): their sum of z^2 is compared as K chi^2 with rows / K
+//               degrees of freedom.
 //               In a checks table (columns power and passed) a power row, the check that a
 //               deliberately wrong input fails, is compared by its `passed` alone: how far the
 //               wrong input lands is not a regression target (its z spreads by ~|z|/sqrt(2R)).
@@ -23,13 +32,16 @@
 //               rows hold data only for some runs, may have NaN on either side in those rows.
 // Exit: 0 same, 1 differences, 2 usage or unreadable input.
 #include <CLI/CLI.hpp>
+#include <gsl/gsl_cdf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -40,6 +52,18 @@ namespace {
 struct Table {
     std::vector<std::string> columns;
     std::vector<std::vector<std::string>> cells;
+};
+
+struct Options {
+    std::string mode = "statistical";
+    double abs_tolerance = 0.0, rel_tolerance = 1e-9, false_rate = 1e-3;
+    int error_blocks = 0;
+    bool edge_nan = false, chi_square_report = false;
+    std::map<std::string, std::pair<double, double>> tolerance_of; // --tolerance
+    std::set<std::string> skipped;
+    std::map<std::string, std::string> partner_of;               // --partner
+    std::vector<std::pair<std::string, double>> kurtosis_prefix; // --kurtosis
+    std::vector<std::pair<std::string, double>> rows_per_dof;    // --rows-per-dof
 };
 
 std::vector<std::string> split_tabs(const std::string& line) {
@@ -71,12 +95,27 @@ double parse(const std::string& text) {
     }
 }
 
+// PREFIX=VALUE with VALUE >= minimum, or nullopt.
+std::optional<std::pair<std::string, double>> prefix_value(const std::string& text,
+                                                           double minimum) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) return std::nullopt;
+    const double value = parse(text.substr(eq + 1));
+    if (!(value >= minimum) || std::isinf(value)) return std::nullopt;
+    return std::pair{text.substr(0, eq), value};
+}
+
+double by_prefix(const std::vector<std::pair<std::string, double>>& table,
+                 const std::string& column, double otherwise) {
+    for (const auto& [prefix, value] : table)
+        if (column.compare(0, prefix.size(), prefix) == 0) return value;
+    return otherwise;
+}
+
 // The column holding X's standard error: "error" for "measured", A_error for A_measured (the
 // verify tables' convention), else X_error.
-std::map<std::string, std::string> partner_override; // --partner COLUMN=ERROR
-
-std::string error_partner(const std::string& column) {
-    if (const auto it = partner_override.find(column); it != partner_override.end())
+std::string error_partner(const std::string& column, const Options& options) {
+    if (const auto it = options.partner_of.find(column); it != options.partner_of.end())
         return it->second;
     if (column == "measured") return "error";
     const std::string suffix = "_measured";
@@ -94,35 +133,202 @@ double inverse_normal_tail(double p) { // z with P(Z > z) = p, by bisection on e
     return 0.5 * (low + high);
 }
 
-} // namespace
+// How one table compares its columns: the index of each, which are error partners.
+struct Layout {
+    const Table& golden;
+    std::set<std::string> error_columns;
+    int power = -1, passed = -1;
 
-int main(int argc, char** argv) {
+    Layout(const Table& table, const Options& options) : golden(table) {
+        for (const auto& c : golden.columns)
+            if (index(error_partner(c, options)) >= 0)
+                error_columns.insert(error_partner(c, options));
+        power = index("power");
+        passed = index("passed");
+    }
+    int index(const std::string& c) const {
+        const auto it = std::find(golden.columns.begin(), golden.columns.end(), c);
+        return it == golden.columns.end() ? -1 : static_cast<int>(it - golden.columns.begin());
+    }
+    bool statistical(const std::string& column, const Options& options) const {
+        return options.mode == "statistical" &&
+               ((options.error_blocks > 1 && error_columns.count(column)) ||
+                index(error_partner(column, options)) >= 0);
+    }
+    bool power_row(std::size_t r) const {
+        return power >= 0 && passed >= 0 &&
+               static_cast<std::size_t>(power) < golden.cells[r].size() &&
+               parse(golden.cells[r][power]) == 1.0;
+    }
+};
+
+struct Verdict {
+    bool same = true;
+    double z = std::nan(""); // the cell's z where it is compared statistically
+    std::string detail;
+};
+
+Verdict compare_cell(const Table& fresh, const Layout& layout, std::size_t r, std::size_t c,
+                     const Options& options, double z_max) {
+    const Table& golden = layout.golden;
+    const std::string& column = golden.columns[c];
+    const std::string &a = fresh.cells[r][c], &b = golden.cells[r][c];
+    const double x = parse(a), y = parse(b);
+    const bool both_nan = std::isnan(x) && std::isnan(y);
+    Verdict v;
+    if (options.mode == "exact" || (both_nan && a == b)) {
+        v.same = a == b;
+    } else if (options.mode == "statistical" && options.error_blocks > 1 &&
+               layout.error_columns.count(column)) {
+        // log of a standard-error estimate from R blocks of kurtosis K: sd
+        // sqrt((K-1)/(4(R-1))), 1/sqrt(2(R-1)) for Gaussian blocks; two such.
+        const double kurtosis = by_prefix(options.kurtosis_prefix, column, 3.0);
+        const double sd = std::sqrt(2.0 * (kurtosis - 1.0) / (4.0 * (options.error_blocks - 1)));
+        v.z = (x > 0.0 && y > 0.0) ? std::log(x / y) / sd
+                                   : (x == y ? 0.0 : std::numeric_limits<double>::infinity());
+        v.same = x == y || std::fabs(v.z) <= z_max || both_nan;
+        v.detail = "error estimates, log ratio z = " + std::to_string(v.z) + ", threshold " +
+                   std::to_string(z_max);
+    } else if (const int e = layout.index(error_partner(column, options));
+               options.mode == "statistical" && e >= 0) {
+        v.z = (x - y) / std::hypot(parse(fresh.cells[r][e]), parse(golden.cells[r][e]));
+        if (x == y) v.z = 0.0;
+        v.same = x == y || std::fabs(v.z) <= z_max || both_nan;
+        v.detail = "z = " + std::to_string(v.z) + ", threshold " + std::to_string(z_max);
+    } else {
+        const auto it = options.tolerance_of.find(column);
+        const auto tol = it != options.tolerance_of.end()
+                             ? it->second
+                             : std::pair{options.abs_tolerance, options.rel_tolerance};
+        v.same = a == b || std::fabs(x - y) <= tol.first + tol.second * std::fabs(y) || both_nan;
+        v.detail = "tolerance " + std::to_string(tol.first) + " + " + std::to_string(tol.second) +
+                   " |old|";
+    }
+    return v;
+}
+
+// The statistical cells and columns of the golden tables (for the Bonferroni thresholds).
+std::pair<std::size_t, std::size_t> count_statistical(const std::vector<Table>& golden,
+                                                      const Options& options) {
+    std::size_t cells = 0, columns = 0;
+    for (const Table& table : golden) {
+        const Layout layout(table, options);
+        for (const auto& column : table.columns)
+            if (!options.skipped.count(column) && layout.statistical(column, options)) {
+                cells += table.cells.size();
+                columns += table.cells.size() > 1 && layout.passed < 0 ? 1 : 0;
+            }
+    }
+    return {cells, columns};
+}
+
+struct Tally {
+    std::size_t differences = 0, compared = 0, edge_skipped = 0;
+};
+
+// The sum of z^2 of one column against its chi^2 threshold; prints and counts a difference.
+void chi_square_check(const std::string& name, const std::string& column,
+                      const std::vector<double>& z, const Options& options, double rate,
+                      Tally& tally) {
+    if (z.size() < 2) return;
+    double sum = 0.0;
+    for (const double v : z) sum += v * v;
+    const double k =
+        std::min(by_prefix(options.rows_per_dof, column, 1.0), static_cast<double>(z.size()));
+    const double dof = static_cast<double>(z.size()) / k;
+    const double limit = k * gsl_cdf_chisq_Qinv(rate, dof);
+    if (options.chi_square_report)
+        std::printf("chi2\t%s\t%s\t%zu\t%.6g\t%.6g\t%.6g\n", name.c_str(), column.c_str(), z.size(),
+                    sum, k, limit);
+    if (sum <= limit) return;
+    ++tally.differences;
+    std::printf("%s column %s: sum of z^2 over %zu rows %.1f > %.1f (%g chi^2 with %.1f degrees "
+                "of freedom at p = %.2g): a coherent shift\n",
+                name.c_str(), column.c_str(), z.size(), sum, limit, k, dof, rate);
+}
+
+void compare_table(const std::string& name, const Table& fresh, const Table& golden,
+                   const Options& options, double z_max, double column_rate, Tally& tally) {
+    if (fresh.columns != golden.columns) {
+        std::printf("%s: columns differ\n", name.c_str());
+        ++tally.differences;
+        return;
+    }
+    if (fresh.cells.size() != golden.cells.size()) {
+        std::printf("%s: %zu rows, golden has %zu\n", name.c_str(), fresh.cells.size(),
+                    golden.cells.size());
+        ++tally.differences;
+        return;
+    }
+    const Layout layout(golden, options);
+    std::vector<std::vector<double>> column_z(golden.columns.size());
+    for (std::size_t r = 0; r < golden.cells.size(); ++r) {
+        const bool power_row = layout.power_row(r);
+        for (std::size_t c = 0; c < golden.columns.size(); ++c) {
+            const std::string& column = golden.columns[c];
+            if (options.skipped.count(column) || c >= golden.cells[r].size() ||
+                c >= fresh.cells[r].size())
+                continue;
+            if (power_row && static_cast<int>(c) != layout.passed &&
+                static_cast<int>(c) != layout.power)
+                continue;
+            const bool edge = r == 0 || r + 1 == golden.cells.size();
+            if (options.edge_nan && edge &&
+                (std::isnan(parse(fresh.cells[r][c])) || std::isnan(parse(golden.cells[r][c])))) {
+                ++tally.edge_skipped;
+                continue;
+            }
+            ++tally.compared;
+            const Verdict v = compare_cell(fresh, layout, r, c, options, z_max);
+            if (std::isfinite(v.z)) column_z[c].push_back(v.z);
+            if (!v.same) {
+                ++tally.differences;
+                std::printf("%s row %zu column %s: new %s, golden %s (%s)\n", name.c_str(), r + 1,
+                            column.c_str(), fresh.cells[r][c].c_str(), golden.cells[r][c].c_str(),
+                            v.detail.empty() ? "exact" : v.detail.c_str());
+            }
+        }
+    }
+    if (layout.passed >= 0) return; // a checks table: its rows are different quantities
+    for (std::size_t c = 0; c < golden.columns.size(); ++c)
+        if (!options.skipped.count(golden.columns[c]) &&
+            layout.statistical(golden.columns[c], options))
+            chi_square_check(name, golden.columns[c], column_z[c], options, column_rate, tally);
+}
+
+// Parses the command line into options; returns an exit code when there is nothing to compare.
+std::optional<int> parse_options(int argc, char** argv, Options& options, std::string& new_path,
+                                 std::string& old_path) {
     CLI::App app{"Compare verify/simulate/analyze tables with golden data"};
-    std::string new_path, old_path, mode = "statistical";
-    double abs_tolerance = 0.0, rel_tolerance = 1e-9, false_rate = 1e-3;
-    int error_blocks = 0;
-    bool edge_nan = false;
-    std::vector<std::string> tolerances, skips, partners, kurtoses;
+    std::vector<std::string> tolerances, skips, partners, kurtoses, rows_per_dof;
     app.add_option("new", new_path, "new output folder or .tsv")->required();
     app.add_option("old", old_path, "golden folder or .tsv")->required();
-    app.add_option("--mode", mode, "statistical (default), tolerance or exact")
+    app.add_option("--mode", options.mode, "statistical (default), tolerance or exact")
         ->check(CLI::IsMember({"statistical", "tolerance", "exact"}));
-    app.add_option("--abs", abs_tolerance, "default absolute tolerance");
-    app.add_option("--rel", rel_tolerance, "default relative tolerance");
+    app.add_option("--abs", options.abs_tolerance, "default absolute tolerance");
+    app.add_option("--rel", options.rel_tolerance, "default relative tolerance");
     app.add_option("--tolerance", tolerances, "COLUMN=ABS,REL for one column");
     app.add_option("--skip", skips, "a column not to compare (derived quantities such as z)");
     app.add_option("--partner", partners,
                    "COLUMN=ERROR: ERROR holds COLUMN's standard error (when not COLUMN_error)");
-    app.add_option("--z-false-rate", false_rate, "statistical mode: total false-failure rate");
-    app.add_flag("--edge-nan", edge_nan,
+    app.add_option("--z-false-rate", options.false_rate,
+                   "statistical mode: total false-failure rate")
+        ->check(CLI::Range(1e-300, 1.0));
+    app.add_flag("--edge-nan", options.edge_nan,
                  "the first and last rows may be NaN on one side (a data-dependent grid's ends)");
-    app.add_option("--error-blocks", error_blocks,
+    app.add_option("--error-blocks", options.error_blocks,
                    "statistical mode: the errors come from at least R independent blocks "
                    "(compare X_error columns statistically; 0: by tolerance)")
         ->check(CLI::Range(0, 1 << 30));
     app.add_option("--kurtosis", kurtoses,
                    "PREFIX=K: error columns starting with PREFIX come from block values of "
                    "kurtosis K (default 3, Gaussian)");
+    app.add_flag("--chi2-report", options.chi_square_report,
+                 "print every column's chi^2 test (table, column, rows, sum of z^2, rows per "
+                 "degree of freedom, limit)");
+    app.add_option("--rows-per-dof", rows_per_dof,
+                   "PREFIX=K: columns starting with PREFIX are correlated over about K rows "
+                   "(their chi^2 test counts one degree of freedom per K rows)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& help) {
@@ -131,16 +337,18 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "golden-diff: %s (see --help)\n", error.what());
         return 2;
     }
-    std::map<std::string, std::pair<double, double>> per_column;
     for (const auto& t : tolerances) {
         const auto eq = t.find('='), comma = t.find(',');
-        if (eq == std::string::npos || comma == std::string::npos || comma < eq) {
-            std::fprintf(stderr, "golden-diff: --tolerance %s: expected COLUMN=ABS,REL\n",
+        const double abs =
+            comma == std::string::npos ? NAN : parse(t.substr(eq + 1, comma - eq - 1));
+        const double rel = comma == std::string::npos ? NAN : parse(t.substr(comma + 1));
+        if (eq == std::string::npos || comma < eq || !(abs >= 0) || !(rel >= 0)) {
+            std::fprintf(stderr,
+                         "golden-diff: --tolerance %s: expected COLUMN=ABS,REL (ABS, REL >= 0)\n",
                          t.c_str());
             return 2;
         }
-        per_column[t.substr(0, eq)] = {std::stod(t.substr(eq + 1, comma - eq - 1)),
-                                       std::stod(t.substr(comma + 1))};
+        options.tolerance_of[t.substr(0, eq)] = {abs, rel};
     }
     for (const auto& p : partners) {
         const auto eq = p.find('=');
@@ -149,30 +357,38 @@ int main(int argc, char** argv) {
                          p.c_str());
             return 2;
         }
-        partner_override[p.substr(0, eq)] = p.substr(eq + 1);
+        options.partner_of[p.substr(0, eq)] = p.substr(eq + 1);
     }
-    std::vector<std::pair<std::string, double>> kurtosis_by_prefix;
     for (const auto& k : kurtoses) {
-        const auto eq = k.find('=');
-        double value = 0.0;
-        try {
-            if (eq != std::string::npos && eq > 0) value = std::stod(k.substr(eq + 1));
-        } catch (const std::exception&) {
-        }
-        if (!(value >= 1.0)) {
+        const auto value = prefix_value(k, 1.0);
+        if (!value) {
             std::fprintf(stderr,
                          "golden-diff: --kurtosis %s: expected PREFIX=K with K in [1, inf)\n",
                          k.c_str());
             return 2;
         }
-        kurtosis_by_prefix.push_back({k.substr(0, eq), value});
+        options.kurtosis_prefix.push_back(*value);
     }
-    auto kurtosis_of = [&](const std::string& error_column) {
-        for (const auto& [prefix, value] : kurtosis_by_prefix)
-            if (error_column.compare(0, prefix.size(), prefix) == 0) return value;
-        return 3.0;
-    };
-    const std::set<std::string> skipped(skips.begin(), skips.end());
+    for (const auto& k : rows_per_dof) {
+        const auto value = prefix_value(k, 1.0);
+        if (!value) {
+            std::fprintf(stderr,
+                         "golden-diff: --rows-per-dof %s: expected PREFIX=K with K in [1, inf)\n",
+                         k.c_str());
+            return 2;
+        }
+        options.rows_per_dof.push_back(*value);
+    }
+    options.skipped.insert(skips.begin(), skips.end());
+    return std::nullopt;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Options options;
+    std::string new_path, old_path;
+    if (const auto code = parse_options(argc, argv, options, new_path, old_path)) return *code;
     std::vector<std::pair<fs::path, fs::path>> pairs;
     if (fs::is_directory(old_path)) {
         for (const auto& entry : fs::directory_iterator(old_path))
@@ -187,118 +403,26 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        // First pass: count the statistically compared cells (for the Bonferroni threshold).
-        std::vector<std::pair<Table, Table>> tables;
-        std::size_t statistical_cells = 0;
+        std::vector<Table> fresh, golden;
         for (const auto& [n, o] : pairs) {
-            tables.push_back({read_table(n), read_table(o)});
-            const Table& old_table = tables.back().second;
-            for (const auto& column : old_table.columns) {
-                const std::string partner = error_partner(column);
-                if (std::find(old_table.columns.begin(), old_table.columns.end(), partner) !=
-                    old_table.columns.end())
-                    statistical_cells += old_table.cells.size() * (error_blocks > 1 ? 2 : 1);
-            }
+            fresh.push_back(read_table(n));
+            golden.push_back(read_table(o));
         }
+        // Half the false-failure rate for the cells, half for the columns' chi^2.
+        const auto [cells, columns] = count_statistical(golden, options);
         const double z_max =
-            inverse_normal_tail(false_rate / (2.0 * std::max<std::size_t>(1, statistical_cells)));
-        std::size_t differences = 0, compared = 0, edge_skipped = 0;
-        for (std::size_t t = 0; t < tables.size(); ++t) {
-            const auto& [fresh, golden] = tables[t];
-            const std::string name = pairs[t].second.filename().string();
-            if (fresh.columns != golden.columns) {
-                std::printf("%s: columns differ\n", name.c_str());
-                ++differences;
-                continue;
-            }
-            if (fresh.cells.size() != golden.cells.size()) {
-                std::printf("%s: %zu rows, golden has %zu\n", name.c_str(), fresh.cells.size(),
-                            golden.cells.size());
-                ++differences;
-                continue;
-            }
-            auto column_index = [&](const std::string& c) {
-                const auto it = std::find(golden.columns.begin(), golden.columns.end(), c);
-                return it == golden.columns.end() ? -1
-                                                  : static_cast<int>(it - golden.columns.begin());
-            };
-            // Columns that are the error partner of another column of this table.
-            std::set<std::string> error_partners;
-            for (const auto& c : golden.columns) {
-                const std::string partner = error_partner(c);
-                if (column_index(partner) >= 0) error_partners.insert(partner);
-            }
-            const int power_column = column_index("power"), passed_column = column_index("passed");
-            for (std::size_t r = 0; r < golden.cells.size(); ++r) {
-                const bool power_row =
-                    power_column >= 0 && passed_column >= 0 &&
-                    static_cast<std::size_t>(power_column) < golden.cells[r].size() &&
-                    parse(golden.cells[r][power_column]) == 1.0;
-                for (std::size_t c = 0; c < golden.columns.size(); ++c) {
-                    const std::string& column = golden.columns[c];
-                    if (skipped.count(column) || c >= golden.cells[r].size() ||
-                        c >= fresh.cells[r].size())
-                        continue;
-                    if (power_row && static_cast<int>(c) != passed_column &&
-                        static_cast<int>(c) != power_column)
-                        continue;
-                    const std::string &a = fresh.cells[r][c], &b = golden.cells[r][c];
-                    const double x = parse(a), y = parse(b);
-                    const bool edge = r == 0 || r + 1 == golden.cells.size();
-                    if (edge_nan && edge && (std::isnan(x) || std::isnan(y))) {
-                        ++edge_skipped;
-                        continue;
-                    }
-                    ++compared;
-                    bool same = true;
-                    std::string detail;
-                    const int error_column = column_index(error_partner(column));
-                    if (mode == "exact" || (std::isnan(x) && std::isnan(y) && a == b)) {
-                        same = a == b;
-                    } else if (mode == "statistical" && error_blocks > 1 &&
-                               error_partners.count(column)) {
-                        // log of a standard-error estimate from R blocks of kurtosis K: sd
-                        // sqrt((K-1)/(4(R-1))), 1/sqrt(2(R-1)) for Gaussian blocks; two such.
-                        const double sd = std::sqrt(2.0 * (kurtosis_of(column) - 1.0) /
-                                                    (4.0 * (error_blocks - 1)));
-                        const double z =
-                            (x > 0.0 && y > 0.0)
-                                ? std::log(x / y) / sd
-                                : (x == y ? 0.0 : std::numeric_limits<double>::infinity());
-                        same = x == y || std::fabs(z) <= z_max || (std::isnan(x) && std::isnan(y));
-                        detail = "error estimates, log ratio z = " + std::to_string(z) +
-                                 ", threshold " + std::to_string(z_max);
-                    } else if (mode == "statistical" && error_column >= 0) {
-                        const double ex = parse(fresh.cells[r][error_column]),
-                                     ey = parse(golden.cells[r][error_column]);
-                        const double z = (x - y) / std::hypot(ex, ey);
-                        same = x == y || std::fabs(z) <= z_max || (std::isnan(x) && std::isnan(y));
-                        detail =
-                            "z = " + std::to_string(z) + ", threshold " + std::to_string(z_max);
-                    } else {
-                        const auto tol = per_column.count(column)
-                                             ? per_column[column]
-                                             : std::pair{abs_tolerance, rel_tolerance};
-                        same = a == b ||
-                               std::fabs(x - y) <= tol.first + tol.second * std::fabs(y) ||
-                               (std::isnan(x) && std::isnan(y));
-                        detail = "tolerance " + std::to_string(tol.first) + " + " +
-                                 std::to_string(tol.second) + " |old|";
-                    }
-                    if (!same) {
-                        ++differences;
-                        std::printf("%s row %zu column %s: new %s, golden %s (%s)\n", name.c_str(),
-                                    r + 1, column.c_str(), a.c_str(), b.c_str(),
-                                    detail.empty() ? "exact" : detail.c_str());
-                    }
-                }
-            }
-        }
+            inverse_normal_tail(options.false_rate / (4.0 * std::max<std::size_t>(1, cells)));
+        const double column_rate = options.false_rate / (2.0 * std::max<std::size_t>(1, columns));
+        Tally tally;
+        for (std::size_t t = 0; t < pairs.size(); ++t)
+            compare_table(pairs[t].second.filename().string(), fresh[t], golden[t], options, z_max,
+                          column_rate, tally);
         std::printf("golden-diff: %zu tables, %zu cells compared (%s mode), %zu differences",
-                    tables.size(), compared, mode.c_str(), differences);
-        if (edge_nan) std::printf(", %zu NaN end-row cells skipped (--edge-nan)", edge_skipped);
+                    pairs.size(), tally.compared, options.mode.c_str(), tally.differences);
+        if (options.edge_nan)
+            std::printf(", %zu NaN end-row cells skipped (--edge-nan)", tally.edge_skipped);
         std::printf("\n");
-        return differences == 0 ? 0 : 1;
+        return tally.differences == 0 ? 0 : 1;
     } catch (const std::exception& error) {
         std::fprintf(stderr, "golden-diff: %s\n", error.what());
         return 2;

@@ -92,4 +92,26 @@ grep -q "4 cells compared .*, 4 NaN end-row cells skipped" "$work/out" ||
   { echo "miscounted the skipped end-row cells:" >&2; cat "$work/out" >&2; exit 1; }
 expect 1 "$work/e_ends.tsv" "$work/e_old.tsv" --error-blocks 50
 expect 1 "$work/e_middle.tsv" "$work/e_old.tsv" --error-blocks 50 --edge-nan
+# Per-column chi^2: 50 rows each 1.5 combined errors high pass one by one (threshold ~4.4) but
+# sum z^2 = 112.5 > chi^2_50's 2.5e-4 point (~93; two statistical columns share 5e-4): a coherent shift. Rows alternating +-1.0
+# (sum 50) are scatter. --rows-per-dof S_=10 (rows correlated over ~10) makes the limit
+# 10 chi^2_5 (~250): a correlated curve's wander is not a shift.
+rows_old=() rows_shift=() rows_scatter=()
+for i in $(seq 1 50); do
+  rows_old+=("$i 1.0 0.1")
+  rows_shift+=("$i $(awk -v s=0.1 'BEGIN { printf "%.6f", 1.0 + 1.5 * sqrt(2) * s }') 0.1")
+  rows_scatter+=("$i $(awk -v i="$i" 'BEGIN { printf "%.6f", 1.0 + (i % 2 ? 1 : -1) * 0.1 * sqrt(2) }') 0.1")
+done
+table "$work/x_old.tsv" "omega S S_error" "${rows_old[@]}"
+table "$work/x_shift.tsv" "omega S S_error" "${rows_shift[@]}"
+table "$work/x_scatter.tsv" "omega S S_error" "${rows_scatter[@]}"
+expect 1 "$work/x_shift.tsv" "$work/x_old.tsv" --error-blocks 50
+grep -q "column S: sum of z^2 over 50 rows 112.5" "$work/out" ||
+  { echo "did not name the coherent shift:" >&2; cat "$work/out" >&2; exit 1; }
+grep -q "row .* column S:" "$work/out" && { echo "a single cell failed:" >&2; cat "$work/out" >&2; exit 1; }
+expect 0 "$work/x_scatter.tsv" "$work/x_old.tsv" --error-blocks 50
+expect 0 "$work/x_shift.tsv" "$work/x_old.tsv" --error-blocks 50 --rows-per-dof S=10
+expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --rows-per-dof S=0.5
+expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --rows-per-dof =3
+expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --tolerance S=x,1
 echo "golden-diff: all cases behave"
