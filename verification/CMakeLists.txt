@@ -32,9 +32,9 @@ target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}
 # (tested: every case passes against a run at --seed 2, golden_data/README.md):
 # Spectra average M Hann segments per block (Gamma-distributed, kurtosis 3 + 6/M): their error
 # estimates spread wider than Gaussian blocks' (r1_equilibrium M = 8, scaling_collapse_g 4).
-# r1_equilibrium's systematic (T_FDR's +-dg remainder bound) comes from chi2_imag_plus/minus.
+# r1_equilibrium's systematic (T_FDR's +-dg remainder bound) is derived from chi2_imag_plus/minus.
 set(golden_args_r1_equilibrium --error-blocks 96 --partner lhs_T0=lhs_error --skip omega_hat
-    --skip chi2_imag_plus --skip chi2_imag_minus --skip systematic --kurtosis S_error=3.75
+    --skip systematic --kurtosis S_error=3.75
     --kurtosis lhs_error=3.75)
 set(golden_args_boltzmann_profile --error-blocks 24)
 # Tail bins of ~2 counts: their error estimates spread far more than 1/sqrt(2(R-1)).

@@ -241,7 +241,8 @@ Table fdr_table(const Measured& m, const Design& d, double c_over_g) {
     Table table{"fdr",
                 {"omega", "omega_hat", "lhs_T0", "lhs_error", "fdr_window_T0",
                  "fdr_window_T0_error", "chi2_imag", "chi2_imag_error", "z_score", "chi2_imag_plus",
-                 "chi2_imag_minus", "S", "S_error"},
+                 "chi2_imag_plus_error", "chi2_imag_minus", "chi2_imag_minus_error", "S",
+                 "S_error"},
                 {},
                 "omega S/(2 k_B T0) at the spectrum's resolution, the FDR's chi'' through the "
                 "response window at T0 (from C(t)), and the measured chi'' [sigma^2 / (k_B T0)] "
@@ -258,8 +259,9 @@ Table fdr_table(const Measured& m, const Design& d, double c_over_g) {
         table.rows.push_back({omega, omega * c_over_g, m.fdr.lhs[j], m.fdr.lhs_error[j],
                               m.predictions.average.value[j], m.predictions.average.error[j],
                               chi.response.imag_part[j], chi.response.imag_error[j],
-                              scored.z_score[j], chi.plus.imag_part[j], chi.minus.imag_part[j],
-                              spectrum.power[k], spectrum.standard_error[k]});
+                              scored.z_score[j], chi.plus.imag_part[j], chi.plus.imag_error[j],
+                              chi.minus.imag_part[j], chi.minus.imag_error[j], spectrum.power[k],
+                              spectrum.standard_error[k]});
     }
     return table;
 }
