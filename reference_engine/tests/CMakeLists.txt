@@ -24,3 +24,7 @@ add_test(NAME simulate_kill_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume_test.sh $<TARGET_FILE:simulate>
           ${PROJECT_SOURCE_DIR}/reference_engine/scenes/paper_r1_g1e-2.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_resume)
 set_tests_properties(simulate_kill_resume PROPERTIES LABELS unit)
+
+# Oracle.SameLongRunStatistics over 200 seeds: its false-failure rate measured (label calibration).
+gfdr_add_gtest(long_run_calibration_test SOURCES long_run_calibration_test.cpp LIBS gfdr_engine
+  LABELS calibration)

@@ -1,6 +1,7 @@
 // The engine against its naive twin (the oracle) and against exact conservation laws.
 #include "engine.hpp"
 #include "errors.hpp"
+#include "long_run_statistics.hpp"
 #include "test_scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -124,41 +125,26 @@ TEST(Oracle, ComparisonHasPower) {
 }
 
 // Statistics over a long run agree between the fast engine and the oracle (different
-// trajectories: chaos; same physics): mean K and Z within 5 combined standard errors of block
-// means (false-failure rate ~1e-6 for Gaussian block means).
+// trajectories: chaos; same physics): Welch's t of mean K and Z below 5, a false-failure rate of
+// 2.6e-5 for independent blocks (long_run_statistics.hpp; calibrated over 200 seeds).
 TEST(Oracle, SameLongRunStatistics) {
     const Scene scene = test::scene_from(test::inelastic_column);
-    auto block_means = [&](bool oracle) {
-        Engine engine(scene, EngineOptions{oracle});
-        engine.advance_to(50.0); // leave the initial transient
-        std::vector<double> k_blocks, z_blocks;
-        for (int block = 0; block < 20; ++block) {
-            double k = 0, z = 0;
-            for (int s = 0; s < 50; ++s) {
-                engine.advance_to(engine.time() + 1.0);
-                const SystemSample sample = engine.sample();
-                k += sample.K / 50;
-                z += sample.Z / 50;
-            }
-            k_blocks.push_back(k);
-            z_blocks.push_back(z);
-        }
-        return std::pair{k_blocks, z_blocks};
-    };
-    auto mean_and_error = [](const std::vector<double>& v) {
-        double m = 0;
-        for (double x : v) m += x / v.size();
-        double var = 0;
-        for (double x : v) var += (x - m) * (x - m) / (v.size() - 1);
-        return std::pair{m, std::sqrt(var / v.size())};
-    };
-    const auto [k_fast, z_fast] = block_means(false);
-    const auto [k_oracle, z_oracle] = block_means(true);
-    for (const auto& [a, b] : {std::pair{k_fast, k_oracle}, std::pair{z_fast, z_oracle}}) {
-        const auto [ma, ea] = mean_and_error(a);
-        const auto [mb, eb] = mean_and_error(b);
-        EXPECT_LT(std::fabs(ma - mb), 5 * std::hypot(ea, eb)) << ma << " vs " << mb;
-    }
+    const auto [k, z] = test::long_run_scores(scene, false, scene, true);
+    EXPECT_LT(std::fabs(k.t), test::long_run_threshold) << "K: Welch t " << k.t;
+    EXPECT_LT(std::fabs(z.t), test::long_run_threshold) << "Z: Welch t " << z.t;
+    EXPECT_GT(k.dof, 30.0);
+}
+
+// Power: a column at restitution 0.75 instead of 0.8 (the same engine) is resolved far beyond
+// the threshold plus 3, in K and in Z.
+TEST(Oracle, LongRunStatisticsHavePower) {
+    const Scene scene = test::scene_from(test::inelastic_column);
+    Scene wrong = scene;
+    wrong.restitution = 0.75;
+    wrong.seed += 1;
+    const auto [k, z] = test::long_run_scores(scene, false, wrong, false);
+    EXPECT_GT(std::fabs(k.t), test::long_run_threshold + 3) << "K: Welch t " << k.t;
+    EXPECT_GT(std::fabs(z.t), test::long_run_threshold + 3) << "Z: Welch t " << z.t;
 }
 
 // No overlap beyond 1e-10 sigma after 1e7 events in dense and inelastic scenes. The runs end

@@ -1,0 +1,68 @@
+// Long-run statistics of a column from two engines (different trajectories, same physics):
+// the mean K and Z over blocks after a transient, and Welch's t of their difference.
+#pragma once
+
+#include "engine.hpp"
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+namespace gfdr::test {
+
+struct BlockMeans {
+    std::vector<double> k, z;
+};
+
+// 20 blocks of 50 time units after t = 50 (the column's transient), K and Z sampled each unit.
+inline BlockMeans long_run_block_means(const Scene& scene, bool oracle) {
+    Engine engine(scene, EngineOptions{oracle});
+    engine.advance_to(50.0);
+    BlockMeans out;
+    for (int block = 0; block < 20; ++block) {
+        double k = 0, z = 0;
+        for (int s = 0; s < 50; ++s) {
+            engine.advance_to(engine.time() + 1.0);
+            const SystemSample sample = engine.sample();
+            k += sample.K / 50;
+            z += sample.Z / 50;
+        }
+        out.k.push_back(k);
+        out.z.push_back(z);
+    }
+    return out;
+}
+
+struct WelchT {
+    double t = 0.0, dof = 0.0;
+};
+
+// Welch's t of mean(a) - mean(b) with its Welch-Satterthwaite degrees of freedom.
+inline WelchT welch_t(const std::vector<double>& a, const std::vector<double>& b) {
+    auto mean_var = [](const std::vector<double>& v) {
+        const double n = static_cast<double>(v.size());
+        double m = 0, var = 0;
+        for (const double x : v) m += x / n;
+        for (const double x : v) var += (x - m) * (x - m) / (n - 1);
+        return std::pair{m, var / n}; // the mean and its variance
+    };
+    const auto [ma, va] = mean_var(a);
+    const auto [mb, vb] = mean_var(b);
+    const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
+    return {(ma - mb) / std::sqrt(va + vb),
+            (va + vb) * (va + vb) / (va * va / (na - 1) + vb * vb / (nb - 1))};
+}
+
+// Welch's t of K and of Z between the two engines' runs.
+inline std::pair<WelchT, WelchT> long_run_scores(const Scene& a, bool a_oracle, const Scene& b,
+                                                 bool b_oracle) {
+    const BlockMeans x = long_run_block_means(a, a_oracle), y = long_run_block_means(b, b_oracle);
+    return {welch_t(x.k, y.k), welch_t(x.z, y.z)};
+}
+
+// |t| threshold of the unit test: at Welch's ~38 degrees of freedom (two runs of 20 blocks)
+// the two-sided tail beyond 5 is 1.3e-5 per score, 2.6e-5 for the pair, if the blocks are
+// independent (measured over 200 seeds by long_run_calibration_test, label calibration).
+constexpr double long_run_threshold = 5.0;
+
+} // namespace gfdr::test
