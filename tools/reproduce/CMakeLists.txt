@@ -20,5 +20,10 @@ add_test(NAME reproduce_kept_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kept_result_test.sh $<TARGET_FILE:reproduce>
           $<$<BOOL:${MPI_CXX_FOUND}>:${GFDR_MPIRUN}>)
 set_tests_properties(reproduce_kept_results PROPERTIES LABELS reproduce TIMEOUT 900)
+# The reductions and claims of figures.cpp on a kept tiny campaign (golden_data/reproduce_tiny).
+add_test(NAME reproduce_reductions
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/reduction_test.sh $<TARGET_FILE:reproduce>
+          ${PROJECT_SOURCE_DIR}/golden_data/reproduce_tiny)
+set_tests_properties(reproduce_reductions PROPERTIES LABELS reproduce TIMEOUT 300)
 # Unit tests in their own file: the sanitizer job builds every program named beside a unit test.
 add_subdirectory(tests)
