@@ -4,7 +4,7 @@ target_link_libraries(simulate PRIVATE gfdr_engine CLI11::CLI11)
 add_subdirectory(analysis)
 
 add_executable(golden-diff golden_diff.cpp)
-target_link_libraries(golden-diff PRIVATE CLI11::CLI11 GSL::gsl)
+target_link_libraries(golden-diff PRIVATE CLI11::CLI11 GSL::gsl tomlplusplus::tomlplusplus)
 add_subdirectory(reproduce)
 
 add_test(NAME golden_diff_behaviour

@@ -30,9 +30,13 @@
 //               wrong input lands is not a regression target (its z spreads by ~|z|/sqrt(2R)).
 //               --edge-nan: tables on a data-dependent grid (omega c/g), whose first and last
 //               rows hold data only for some runs, may have NaN on either side in those rows.
+// When OLD is a folder holding compare.toml, its options come first (the command line adds to
+// them): error_blocks = R, edge_nan = true, skip = ["COLUMN", ...], and tables
+// partner = {COLUMN = "ERROR"}, kurtosis = {PREFIX = K}, rows_per_dof = {PREFIX = K}.
 // Exit: 0 same, 1 differences, 2 usage or unreadable input.
 #include <CLI/CLI.hpp>
 #include <gsl/gsl_cdf.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -296,6 +300,93 @@ void compare_table(const std::string& name, const Table& fresh, const Table& gol
             chi_square_check(name, golden.columns[c], column_z[c], options, column_rate, tally);
 }
 
+// The options of OLD/compare.toml (see the header). Throws std::invalid_argument naming the
+// field and its valid range.
+void read_compare_file(const fs::path& path, Options& options) {
+    toml::table file;
+    try {
+        file = toml::parse_file(path.string());
+    } catch (const toml::parse_error& error) {
+        throw std::invalid_argument(path.string() + ": " + std::string(error.description()));
+    }
+    auto fail = [&](const std::string& field, const std::string& range) {
+        throw std::invalid_argument(path.string() + ": " + field + ": expected " + range);
+    };
+    auto prefix_table = [&](const char* key, double minimum,
+                            std::vector<std::pair<std::string, double>>& out) {
+        if (!file.contains(key)) return;
+        const toml::table* t = file[key].as_table();
+        if (!t) fail(key, "a table {PREFIX = K}");
+        for (const auto& [prefix, value] : *t) {
+            const auto v = value.value<double>();
+            if (!v || !(*v >= minimum) || std::isinf(*v))
+                fail(std::string(key) + "." + std::string(prefix.str()),
+                     "a number in [" + std::to_string(minimum) + ", inf)");
+            out.push_back({std::string(prefix.str()), *v});
+        }
+    };
+    for (const auto& [key, value] : file) {
+        static const std::set<std::string> known{"error_blocks", "edge_nan", "skip",
+                                                 "partner",      "kurtosis", "rows_per_dof"};
+        if (!known.count(std::string(key.str())))
+            fail(std::string(key.str()),
+                 "one of error_blocks, edge_nan, skip, partner, kurtosis, rows_per_dof");
+    }
+    if (file.contains("error_blocks")) {
+        const auto r = file["error_blocks"].value<std::int64_t>();
+        if (!r || *r < 0) fail("error_blocks", "an integer >= 0");
+        options.error_blocks = static_cast<int>(*r);
+    }
+    if (file.contains("edge_nan")) {
+        const auto b = file["edge_nan"].value<bool>();
+        if (!b) fail("edge_nan", "true or false");
+        options.edge_nan = *b;
+    }
+    if (file.contains("skip")) {
+        const toml::array* a = file["skip"].as_array();
+        if (!a) fail("skip", "an array of column names");
+        for (const auto& v : *a) {
+            const auto name = v.value<std::string>();
+            if (!name) fail("skip", "an array of column names");
+            options.skipped.insert(*name);
+        }
+    }
+    if (file.contains("partner")) {
+        const toml::table* t = file["partner"].as_table();
+        if (!t) fail("partner", "a table {COLUMN = \"ERROR_COLUMN\"}");
+        for (const auto& [column, value] : *t) {
+            const auto error = value.value<std::string>();
+            if (!error || error->empty())
+                fail("partner." + std::string(column.str()), "an error column's name");
+            options.partner_of[std::string(column.str())] = *error;
+        }
+    }
+    prefix_table("kurtosis", 1.0, options.kurtosis_prefix);
+    prefix_table("rows_per_dof", 1.0, options.rows_per_dof);
+}
+
+// The file's options with the command line's added: flags and lists add, a value set on the
+// command line (error_blocks, mode, tolerances, rates) replaces the file's.
+void merge_command_line(Options& file, const Options& command_line) {
+    const Options defaults;
+    if (command_line.error_blocks != defaults.error_blocks)
+        file.error_blocks = command_line.error_blocks;
+    file.edge_nan = file.edge_nan || command_line.edge_nan;
+    file.chi_square_report = command_line.chi_square_report;
+    file.mode = command_line.mode;
+    file.abs_tolerance = command_line.abs_tolerance;
+    file.rel_tolerance = command_line.rel_tolerance;
+    file.false_rate = command_line.false_rate;
+    file.tolerance_of = command_line.tolerance_of;
+    file.skipped.insert(command_line.skipped.begin(), command_line.skipped.end());
+    for (const auto& [column, error] : command_line.partner_of) file.partner_of[column] = error;
+    // Earlier entries win in by_prefix: the command line's first.
+    file.kurtosis_prefix.insert(file.kurtosis_prefix.begin(), command_line.kurtosis_prefix.begin(),
+                                command_line.kurtosis_prefix.end());
+    file.rows_per_dof.insert(file.rows_per_dof.begin(), command_line.rows_per_dof.begin(),
+                             command_line.rows_per_dof.end());
+}
+
 // Parses the command line into options; returns an exit code when there is nothing to compare.
 std::optional<int> parse_options(int argc, char** argv, Options& options, std::string& new_path,
                                  std::string& old_path) {
@@ -389,6 +480,18 @@ int main(int argc, char** argv) {
     Options options;
     std::string new_path, old_path;
     if (const auto code = parse_options(argc, argv, options, new_path, old_path)) return *code;
+    if (const fs::path file = fs::path(old_path) / "compare.toml";
+        fs::is_directory(old_path) && fs::exists(file)) {
+        try {
+            Options from_file;
+            read_compare_file(file, from_file);
+            merge_command_line(from_file, options);
+            options = from_file;
+        } catch (const std::invalid_argument& error) {
+            std::fprintf(stderr, "golden-diff: %s\n", error.what());
+            return 2;
+        }
+    }
     std::vector<std::pair<fs::path, fs::path>> pairs;
     if (fs::is_directory(old_path)) {
         for (const auto& entry : fs::directory_iterator(old_path))

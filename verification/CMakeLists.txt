@@ -26,31 +26,23 @@ target_link_libraries(verify PRIVATE gfdr_measure CLI11::CLI11 nlohmann_json::nl
 target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every case at quick scale (label verification), then its outputs against golden_data/
-# (label golden): statistical comparison using the stored errors, error columns compared as
-# estimates from the case's smallest number of independent blocks (realizations), derived
-# z columns skipped. Per case, what has no error of its own or sits on a data-dependent grid
-# (tested: every case passes against a run at --seed 2, golden_data/README.md):
-# Spectra average M Hann segments per block (Gamma-distributed, kurtosis 3 + 6/M): their error
-# estimates spread wider than Gaussian blocks' (r1_equilibrium M = 8, scaling_collapse_g 4).
-# r1_equilibrium's systematic (T_FDR's +-dg remainder bound) is derived from chi2_imag_plus/minus.
-set(golden_args_r1_equilibrium --error-blocks 96 --partner lhs_T0=lhs_error --skip omega_hat
-    --skip systematic --kurtosis S_error=3.75
-    --kurtosis lhs_error=3.75)
-set(golden_args_boltzmann_profile --error-blocks 24)
-# Tail bins of ~2 counts: their error estimates spread far more than 1/sqrt(2(R-1)).
-set(golden_args_equipartition_r1 --error-blocks 12 --skip p_vx_error --skip p_vz_error)
-set(golden_args_scaling_collapse_g --error-blocks 24 --skip omega_hat --skip Z_minus_K_over_mg
-    --edge-nan --kurtosis S_hat_=4.5)
-# The checks' systematic is estimated from the run (compared as contact.tsv's *_bias columns).
-set(golden_args_steady_state_balance --error-blocks 24 --skip systematic)
-set(golden_args_stability --error-blocks 48)
-foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_g steady_state_balance stability)
+# (label golden): a case is a golden folder with a compare.toml (golden-diff's options for it:
+# which error estimates come from how many blocks, what has no error of its own, golden_data/
+# README.md). Tested: every case passes against a run at another seed (label long, and the
+# calibration's seeds).
+file(GLOB golden_compare_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/golden_data/*/compare.toml)
+set(golden_cases)
+foreach(file ${golden_compare_files})
+  get_filename_component(folder ${file} DIRECTORY)
+  get_filename_component(case ${folder} NAME)
+  list(APPEND golden_cases ${case})
+endforeach()
+foreach(case ${golden_cases})
   add_test(NAME verify_${case}
     COMMAND verify --case ${case} --quiet --threads 2 --out ${CMAKE_BINARY_DIR}/verify/${case})
   set_tests_properties(verify_${case} PROPERTIES LABELS verification FIXTURES_SETUP verify_${case})
   add_test(NAME golden_${case}
-    COMMAND golden-diff ${CMAKE_BINARY_DIR}/verify/${case} ${PROJECT_SOURCE_DIR}/golden_data/${case}
-            --skip z --skip z_score ${golden_args_${case}})
+    COMMAND golden-diff ${CMAKE_BINARY_DIR}/verify/${case} ${PROJECT_SOURCE_DIR}/golden_data/${case})
   set_tests_properties(golden_${case} PROPERTIES LABELS golden FIXTURES_REQUIRED verify_${case})
   # On demand (label long, ~10 CPU min): another trajectory (seed 2) must pass the same
   # comparison, or the golden tests would fail on any other compiler or CPU.
@@ -60,7 +52,7 @@ foreach(case r1_equilibrium boltzmann_profile equipartition_r1 scaling_collapse_
   set_tests_properties(verify_seed2_${case} PROPERTIES LABELS long FIXTURES_SETUP seed2_${case})
   add_test(NAME golden_seed2_${case}
     COMMAND golden-diff ${CMAKE_BINARY_DIR}/verify_seed2/${case}
-            ${PROJECT_SOURCE_DIR}/golden_data/${case} --skip z --skip z_score ${golden_args_${case}})
+            ${PROJECT_SOURCE_DIR}/golden_data/${case})
   set_tests_properties(golden_seed2_${case} PROPERTIES LABELS long FIXTURES_REQUIRED seed2_${case})
 endforeach()
 
@@ -102,3 +94,9 @@ add_test(NAME calibration
           --markdown ${CMAKE_BINARY_DIR}/calibration/CALIBRATION.md
           --json ${CMAKE_BINARY_DIR}/calibration/calibration.json --fail-on-violations)
 set_tests_properties(calibration PROPERTIES LABELS calibration RUN_SERIAL TRUE TIMEOUT 172800)
+
+# Every case has golden data with its comparison options (verify by path: see above).
+add_test(NAME golden_case_list
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/golden_case_list_test.sh ${CMAKE_CURRENT_BINARY_DIR}/verify
+          ${PROJECT_SOURCE_DIR}/golden_data)
+set_tests_properties(golden_case_list PROPERTIES LABELS programs)

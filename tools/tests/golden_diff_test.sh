@@ -114,4 +114,25 @@ expect 0 "$work/x_shift.tsv" "$work/x_old.tsv" --error-blocks 50 --rows-per-dof 
 expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --rows-per-dof S=0.5
 expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --rows-per-dof =3
 expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --tolerance S=x,1
+# compare.toml in the golden folder: its options apply without any on the command line; a key or
+# value it does not know is bad input.
+mkdir -p "$work/g" "$work/n"
+cp "$work/old.tsv" "$work/g/t.tsv"
+cp "$work/close.tsv" "$work/n/t.tsv"
+expect 1 "$work/n" "$work/g"
+printf 'error_blocks = 50\nskip = ["omega"]\n' >"$work/g/compare.toml"
+expect 0 "$work/n" "$work/g"
+cp "$work/grid.tsv" "$work/n/t.tsv"
+expect 0 "$work/n" "$work/g" # omega skipped by the file
+printf 'error_blocks = 50\n' >"$work/g/compare.toml"
+expect 1 "$work/n" "$work/g"
+expect 0 "$work/n" "$work/g" --skip omega # the command line adds to the file
+printf 'error_block = 50\n' >"$work/g/compare.toml"
+expect 2 "$work/n" "$work/g"
+grep -q "compare.toml: error_block: expected one of" "$work/out" || { cat "$work/out" >&2; exit 1; }
+printf 'error_blocks = 50\nkurtosis = { S_ = 0.5 }\n' >"$work/g/compare.toml"
+expect 2 "$work/n" "$work/g"
+grep -q "kurtosis.S_: expected a number in" "$work/out" || { cat "$work/out" >&2; exit 1; }
+printf 'error_blocks = [\n' >"$work/g/compare.toml"
+expect 2 "$work/n" "$work/g"
 echo "golden-diff: all cases behave"
