@@ -93,7 +93,20 @@ add_test(NAME calibration
           --cases all --seeds 100 --threads 2 --out ${CMAKE_BINARY_DIR}/calibration
           --markdown ${CMAKE_BINARY_DIR}/calibration/CALIBRATION.md
           --json ${CMAKE_BINARY_DIR}/calibration/calibration.json --fail-on-violations)
-set_tests_properties(calibration PROPERTIES LABELS calibration RUN_SERIAL TRUE TIMEOUT 172800)
+set_tests_properties(calibration PROPERTIES LABELS calibration RUN_SERIAL TRUE TIMEOUT 172800
+  FIXTURES_SETUP calibration_outputs)
+# The golden tests over the same seeds (calibrate_golden.py), and its summarizer on known answers.
+add_test(NAME golden_calibration
+  COMMAND ${GFDR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_golden.py
+          --golden-diff ${CMAKE_BINARY_DIR}/tools/golden-diff --calibration ${CMAKE_BINARY_DIR}/calibration
+          --golden ${PROJECT_SOURCE_DIR}/golden_data
+          --markdown ${CMAKE_BINARY_DIR}/calibration/GOLDEN_CALIBRATION.md
+          --json ${CMAKE_BINARY_DIR}/calibration/golden_calibration.json)
+set_tests_properties(golden_calibration PROPERTIES LABELS calibration FIXTURES_REQUIRED calibration_outputs)
+add_test(NAME calibrate_golden_summarizer
+  COMMAND ${GFDR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_golden_test.py
+          ${CMAKE_BINARY_DIR}/tools/golden-diff)
+set_tests_properties(calibrate_golden_summarizer PROPERTIES LABELS programs)
 
 # Every case has golden data with its comparison options (verify by path: see above).
 add_test(NAME golden_case_list
