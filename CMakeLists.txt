@@ -47,9 +47,10 @@ function(gfdr_add_gtest name)
 endfunction()
 
 # For working on the analysis layer alone (it does not depend on the engine).
-option(GFDR_ANALYSIS_ONLY "Configure only tools/analysis" OFF)
+option(GFDR_ANALYSIS_ONLY "Configure only the analysis library, run_io and analyze" OFF)
 if(GFDR_ANALYSIS_ONLY)
-  add_subdirectory(tools/analysis)
+  add_subdirectory(tools/lib)
+  add_subdirectory(tools/analyze)
   return()
 endif()
 

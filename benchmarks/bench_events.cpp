@@ -8,8 +8,8 @@
 // Each benchmark builds its engine, warms up (excluded from timing), then each iteration
 // advances the simulated clock by a fixed interval.
 //   bench_events --benchmark_format=json --benchmark_repetitions=5
-#include "engine.hpp"
-#include "scene.hpp"
+#include "reference_engine/engine.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -9,11 +9,11 @@
 // update()), or per update in the replay (ns_per_event there: one top() plus its updates).
 // With N != 5000 the recorded increments model the same column scaled in N.
 //   bench_queues --benchmark_format=json --benchmark_min_time=0.5
-#include "calendar_queue.hpp"
-#include "engine.hpp"
-#include "event_queue.hpp"
-#include "recorded_workload.hpp"
-#include "scene.hpp"
+#include "reference_engine/calendar_queue.hpp"
+#include "reference_engine/engine.hpp"
+#include "reference_engine/event_queue.hpp"
+#include "reference_engine/recorded_workload.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -34,12 +34,12 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-using Recording = gfdr::test::RecordedWorkload; // reference_engine/tests/recorded_workload.hpp
+using Recording = gfdr::RecordedWorkload; // reference_engine/recorded_workload.hpp
 
 Recording record(const gfdr::Scene& scene, double warmup, std::size_t steps) {
     gfdr::Engine engine(scene);
     engine.advance_to(warmup);
-    return gfdr::test::record_workload(engine, infinity, steps);
+    return gfdr::record_workload(engine, infinity, steps);
 }
 
 // 200 time units from the random start (as bench_events' warm-up), then 10^4 events: about

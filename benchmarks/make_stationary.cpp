@@ -6,8 +6,8 @@
 // differ by less than twice their combined block error (8 blocks per half), for both, at two
 // consecutive checks. Text, not a checkpoint: positions and velocities are all that a
 // benchmark needs, and the file stays readable whatever the checkpoint format becomes.
-#include "engine.hpp"
-#include "scene.hpp"
+#include "reference_engine/engine.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -8,12 +8,12 @@
 // with T_FDR / T_eff at each dg/g (at r < 1 whether it tends to 1 as dg/g -> 0).
 //   speed_accuracy [--smoke] --out speed_accuracy.json
 // --smoke: tiny sizes, seconds (the CTest run); the figures then mean nothing.
-#include "atomic_file.hpp"
-#include "column_scenes.hpp"
-#include "errors.hpp"
-#include "fdr.hpp"
-#include "fdr_measurement.hpp"
-#include "run_info.hpp"
+#include "analysis/fdr.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/fdr_measurement.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/run_info.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -42,7 +42,7 @@ struct Setup {
     EngineState start;
     double c_over_g, decorrelation, integration_time, tail_time, omega_high;
     std::size_t segment;
-    CaseOptions options;
+    RunOptions options;
 };
 
 Setup make_setup(double restitution, bool smoke) {

@@ -19,7 +19,9 @@ add_library(gfdr_engine STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/run_info.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_dependencies(gfdr_engine gfdr_version)
-target_include_directories(gfdr_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
+# Included as "reference_engine/X.hpp"; the generated sources include their headers by name.
+target_include_directories(gfdr_engine PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR}
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gfdr_engine PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 add_subdirectory(tests)

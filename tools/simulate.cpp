@@ -4,11 +4,11 @@
 // simulate ... --checkpoint-every S: an in-progress checkpoint in DIR every S wall seconds;
 // simulate --resume DIR: continue a run killed after one (the outputs equal an uninterrupted run).
 // Exit codes: 0 ok, 2 bad usage or input, 3 internal or simulation error.
-#include "atomic_file.hpp"
-#include "checkpoint.hpp"
-#include "errors.hpp"
-#include "run_info.hpp"
-#include "simulation.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/checkpoint.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/run_info.hpp"
+#include "reference_engine/simulation.hpp"
 
 #include <CLI/CLI.hpp>
 

@@ -1,15 +1,3 @@
-# The ensemble runner and the FDR measurements, shared by verify and reproduce.
-add_library(gfdr_measure STATIC
-  check.cpp
-  ensemble.cpp
-  progress.cpp
-  cases/fdr_measurement.cpp
-  cases/fdr_reduction.cpp
-  cases/fdr_sum_rule.cpp
-  cases/fdr_time_domain.cpp)
-target_include_directories(gfdr_measure PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/cases)
-target_link_libraries(gfdr_measure PUBLIC gfdr_engine gfdr_analysis GSL::gsl)
-
 add_executable(verify
   verify.cpp
   cases.cpp
@@ -21,7 +9,7 @@ add_executable(verify
   cases/response_linearity.cpp
   cases/r1_equilibrium.cpp
   cases/scaling_collapse_g.cpp)
-target_include_directories(verify PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(verify PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(verify PRIVATE gfdr_measure CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -56,30 +44,9 @@ foreach(case ${golden_cases})
   set_tests_properties(golden_seed2_${case} PROPERTIES LABELS long FIXTURES_REQUIRED seed2_${case})
 endforeach()
 
-gfdr_add_gtest(measure_unit_tests SOURCES cases/fdr_measurement_test.cpp ensemble_test.cpp
-  LIBS gfdr_measure
-  LABELS unit)
-gfdr_add_gtest(check_unit_tests SOURCES check_test.cpp cases/barometric_rate_test.cpp
-  LIBS gfdr_measure LABELS unit)
+# The case-specific estimators' known answers.
+gfdr_add_gtest(verify_unit_tests SOURCES cases/barometric_rate_test.cpp LIBS gfdr_measure LABELS unit)
 
-# Known answers of the FDR chain (fdr_reduction.hpp) on synthetic two-bath campaigns.
-gfdr_add_gtest(fdr_known_answer_test
-  SOURCES cases/fdr_reduction_test.cpp cases/synthetic_campaign.cpp
-  LIBS gfdr_measure LABELS unit)
-# Known answers of the sum rule, the FDR in time and their pieces on the same campaigns.
-gfdr_add_gtest(fdr_diagnostics_test
-  SOURCES cases/fdr_sum_rule_test.cpp cases/fdr_time_domain_test.cpp cases/synthetic_campaign.cpp
-  LIBS gfdr_measure LABELS unit)
-# The same diagnostics over many seeds, and every check's z at five named seeds (label
-# calibration, ~6 min on one core).
-gfdr_add_gtest(fdr_diagnostics_calibration_test
-  SOURCES cases/fdr_diagnostics_calibration_test.cpp cases/synthetic_campaign.cpp
-  LIBS gfdr_measure LABELS calibration)
-# The same chain over many seeds: its bias and the calibration of its errors (label
-# calibration, ~3 min on one core; excluded from the default test preset).
-gfdr_add_gtest(fdr_chain_calibration_test
-  SOURCES cases/fdr_reduction_calibration_test.cpp cases/synthetic_campaign.cpp
-  LIBS gfdr_measure LABELS calibration)
 # Calibration (calibrate.py): how often each check fails over many seeds against its design.
 # The summarizer on a synthetic folder with known answers (label unit); the calibration itself
 # on demand (label calibration, hours: ctest --test-dir build/release -L calibration), with

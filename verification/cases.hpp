@@ -2,7 +2,8 @@
 // checks (with power checks), tables and notes.
 #pragma once
 
-#include "check.hpp"
+#include "measure/check.hpp"
+#include "measure/progress.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -13,11 +14,10 @@ namespace gfdr::verify {
 
 enum class Scale { quick, full };
 
-struct CaseOptions {
+// A case's options: its scale and seed, and how its measurements run (threads, quiet).
+struct CaseOptions : RunOptions {
     Scale scale = Scale::quick;
     std::uint64_t seed = 1;
-    int threads = 1;
-    bool quiet = false;
 };
 
 struct CaseInfo {
@@ -32,9 +32,6 @@ const std::vector<CaseInfo>& all_cases();
 // Total false-failure rate of one case (all its checks together): 1e-3, so that the six cases
 // at fixed seeds fail by chance with probability < 1%.
 inline constexpr double case_false_failure_rate = 1e-3;
-
-// Shared helpers for the cases.
-void report_progress(const CaseOptions& options, const std::string& stage, int done, int total);
 
 CaseResult boltzmann_profile(const CaseOptions& options);
 CaseResult equipartition_r1(const CaseOptions& options);

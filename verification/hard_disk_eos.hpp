@@ -9,7 +9,7 @@
 // (F' = (1/phi) d(phi Z)/d phi). The constant is fixed by the number of disks per unit width.
 #pragma once
 
-#include "henderson_eos.hpp"
+#include "reference_engine/henderson_eos.hpp"
 
 #include <vector>
 

@@ -1,10 +1,10 @@
 // verify --list | --case NAME [--scale quick|full] [--seed S] [--threads N] [--out DIR]
 // Exit: 0 the case passes (every check, power checks failing as they should), 1 it fails,
 // 2 bad usage, 3 internal error.
-#include "atomic_file.hpp"
 #include "cases.hpp"
-#include "errors.hpp"
-#include "run_info.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/run_info.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -125,7 +125,11 @@ int main(int argc, char** argv) {
                      name.empty() ? "(missing)" : name.c_str(), names.c_str());
         return 2;
     }
-    CaseOptions options{scale == "full" ? Scale::full : Scale::quick, seed, threads, quiet};
+    CaseOptions options;
+    options.scale = scale == "full" ? Scale::full : Scale::quick;
+    options.seed = seed;
+    options.threads = threads;
+    options.quiet = quiet;
     if (options.scale == Scale::full)
         std::fprintf(stderr, "[verify] %s at full scale: %s\n", chosen->name.c_str(),
                      chosen->full_cost.c_str());

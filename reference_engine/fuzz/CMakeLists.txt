@@ -22,7 +22,7 @@ set(fuzz_sanitizers -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=al
 function(gfdr_add_fuzzer name test_name corpus)
   cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/reference_engine
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/reference_engine
                                              ${RANDOM123_INCLUDE_DIR})
   target_compile_options(${name} PRIVATE ${fuzz_sanitizers} -fno-omit-frame-pointer -g)
   target_link_options(${name} PRIVATE ${fuzz_sanitizers})

@@ -8,8 +8,8 @@
 // (the magic, version and checksum checks), and with the magic and version put in place and
 // the checksum recomputed (the body parser: sizes, counts, event records, cell indices).
 // Seeds: corpus/checkpoint/ (small checkpoints written by `simulate`).
-#include "checkpoint.hpp"
-#include "errors.hpp"
+#include "reference_engine/checkpoint.hpp"
+#include "reference_engine/errors.hpp"
 
 #include <algorithm>
 #include <bit>

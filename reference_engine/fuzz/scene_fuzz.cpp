@@ -11,8 +11,8 @@
 // some non-ASCII code points, e.g. the two bytes "\xcc\xaa" (marzer/tomlplusplus issues #190,
 // #295; fixed upstream by PR #305). The shipped libtomlplusplus.so happens to return false there,
 // so `simulate` reports malformed TOML, but it is undefined behaviour.
-#include "errors.hpp"
-#include "scene.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <bit>
 #include <cstddef>

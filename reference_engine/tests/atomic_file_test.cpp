@@ -1,7 +1,7 @@
 // Output files appear whole or not at all: after a failed write or rename the previous files
 // are as they were (or, for a failed rename, as far as the renames got) and no temporary stays.
-#include "atomic_file.hpp"
-#include "errors.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/errors.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The cell list against a plain set per cell, through inserts, moves and removals.
-#include "cell_grid.hpp"
-#include "random_stream.hpp"
+#include "reference_engine/cell_grid.hpp"
+#include "reference_engine/random_stream.hpp"
 
 #include <gtest/gtest.h>
 

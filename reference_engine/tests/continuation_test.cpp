@@ -2,9 +2,9 @@
 // an in-progress checkpoint, a stopped run finished by the restart it names, and the
 // equilibration window. Each is checked against the uninterrupted run (the trajectory), the
 // documented sample grid (the times) and an independent computation of the profile and means.
-#include "checkpoint.hpp"
-#include "errors.hpp"
-#include "simulation.hpp"
+#include "reference_engine/checkpoint.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/simulation.hpp"
 #include "test_scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // The engine against its naive twin (the oracle) and against exact conservation laws.
-#include "engine.hpp"
-#include "errors.hpp"
 #include "long_run_statistics.hpp"
+#include "reference_engine/engine.hpp"
+#include "reference_engine/errors.hpp"
 #include "test_scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // Each event kernel against its closed-form answer.
-#include "kernels.hpp"
-#include "random_stream.hpp"
+#include "reference_engine/kernels.hpp"
+#include "reference_engine/random_stream.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // the mean K and Z over blocks after a transient, and Welch's t of their difference.
 #pragma once
 
-#include "engine.hpp"
+#include "reference_engine/engine.hpp"
 
 #include <cmath>
 #include <utility>

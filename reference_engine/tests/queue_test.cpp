@@ -2,10 +2,10 @@
 // top() after every operation, and pop in the order std::sort gives on (time, index), on
 // random workloads and on workloads recorded from the real engine. The queues are exact (no
 // arithmetic on the times), so every comparison is exact equality.
-#include "calendar_queue.hpp"
-#include "engine.hpp"
-#include "event_queue.hpp"
-#include "recorded_workload.hpp"
+#include "reference_engine/calendar_queue.hpp"
+#include "reference_engine/engine.hpp"
+#include "reference_engine/event_queue.hpp"
+#include "reference_engine/recorded_workload.hpp"
 #include "test_scenes.hpp"
 
 #include <gtest/gtest.h>
@@ -377,12 +377,12 @@ TEST(Queues, ComparisonHasPower) {
 
 // ---------------------------------------------------------------------------------------------
 // Recorded workloads (recorded_workload.hpp: how the engine's queue operations are recovered).
-using test::RecordedWorkload;
+using gfdr::RecordedWorkload;
 
 RecordedWorkload record(const char* toml, double warmup, double until, std::size_t max_steps) {
     Engine engine(parse_scene(toml, "<queue test scene>"));
     engine.advance_to(warmup);
-    return test::record_workload(engine, until, max_steps);
+    return record_workload(engine, until, max_steps);
 }
 
 void replay(const RecordedWorkload& w) {

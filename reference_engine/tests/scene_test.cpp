@@ -1,6 +1,6 @@
 // Bad scenes give one clear line naming the file, the field, the value and the valid range.
-#include "errors.hpp"
-#include "scene.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <gtest/gtest.h>
 

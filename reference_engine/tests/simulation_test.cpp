@@ -1,8 +1,8 @@
 // Reproducibility of whole runs: same seed -> same bytes, different seed -> different output,
 // checkpoint + restart -> the uninterrupted run, bit for bit.
-#include "checkpoint.hpp"
-#include "errors.hpp"
-#include "simulation.hpp"
+#include "reference_engine/checkpoint.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/simulation.hpp"
 #include "test_scenes.hpp"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // Soak (label soak, on demand: ctest --test-dir build/release -L soak, ~5 min): 1e9 events of the
 // paper's r = 0.99 system. No overlap beyond 1e-10 sigma, no NaN, momentum and energy
 // bookkeeping exact to roundoff, P_x = 0 kept, and the clock always advances.
-#include "engine.hpp"
-#include "scene.hpp"
+#include "reference_engine/engine.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Small scenes for the engine tests, as TOML text (parsed by the real scene reader).
 #pragma once
 
-#include "scene.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <string>
 

@@ -1,14 +1,14 @@
 #include "campaign.hpp"
 
-#include "atomic_file.hpp"
-#include "checkpoint.hpp"
-#include "errors.hpp"
-#include "fdr_measurement.hpp"
-#include "observers.hpp"
+#include "analysis/statistics.hpp"
+#include "measure/fdr_measurement.hpp"
 #include "realization_file.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/checkpoint.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/observers.hpp"
+#include "reference_engine/simulation.hpp"
 #include "run_ledger.hpp"
-#include "simulation.hpp"
-#include "statistics.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -14,7 +14,7 @@
 
 #include "plan.hpp"
 
-#include "ensemble.hpp"
+#include "measure/ensemble.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,17 +1,17 @@
 #include "figures.hpp"
 
-#include "errors.hpp"
-#include "fdr.hpp"
-#include "fdr_measurement.hpp"
-#include "fdr_reduction.hpp"
-#include "langevin_closed_form.hpp"
-#include "langevin_fit.hpp"
+#include "analysis/fdr.hpp"
+#include "analysis/langevin_closed_form.hpp"
+#include "analysis/langevin_fit.hpp"
+#include "analysis/scaling.hpp"
+#include "analysis/statistics.hpp"
+#include "analysis/velocity_distribution.hpp"
+#include "analysis/windowed_fdr.hpp"
+#include "measure/fdr_measurement.hpp"
+#include "measure/fdr_reduction.hpp"
 #include "realization_file.hpp"
-#include "run_info.hpp"
-#include "scaling.hpp"
-#include "statistics.hpp"
-#include "velocity_distribution.hpp"
-#include "windowed_fdr.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/run_info.hpp"
 
 #include <gsl/gsl_cdf.h>
 

@@ -1,6 +1,6 @@
 #include "plan.hpp"
 
-#include "column_scenes.hpp"
+#include "measure/column_scenes.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 // process in the column (Sec. II B), with c measured on the stationary state.
 #pragma once
 
-#include "scene.hpp"
+#include "reference_engine/scene.hpp"
 
 #include <cstdint>
 #include <string>

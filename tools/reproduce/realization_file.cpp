@@ -1,8 +1,8 @@
 #include "realization_file.hpp"
 
-#include "atomic_file.hpp"
-#include "checkpoint.hpp"
-#include "errors.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/checkpoint.hpp"
+#include "reference_engine/errors.hpp"
 
 #include <cstring>
 #include <fstream>

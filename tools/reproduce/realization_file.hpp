@@ -3,7 +3,7 @@
 // to a temporary name and renamed, so a killed campaign leaves whole files or none.
 #pragma once
 
-#include "ensemble.hpp"
+#include "measure/ensemble.hpp"
 
 #include <optional>
 #include <string>

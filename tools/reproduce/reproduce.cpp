@@ -1,13 +1,13 @@
 // reproduce: runs the ensembles the paper's figures need (resumable, on OpenMP threads and MPI
 // ranks), then writes figures/figN.json, a PNG per figure and REPORT.md (the paper's claims
 // next to ours). Exit codes: 0 done, 2 bad input, 3 internal error.
-#include "atomic_file.hpp"
 #include "campaign.hpp"
 #include "dirty_tree.hpp"
-#include "errors.hpp"
 #include "figures.hpp"
 #include "realization_file.hpp"
-#include "run_info.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/errors.hpp"
+#include "reference_engine/run_info.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

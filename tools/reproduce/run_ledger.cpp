@@ -1,7 +1,7 @@
 #include "run_ledger.hpp"
 
-#include "atomic_file.hpp"
-#include "run_info.hpp"
+#include "reference_engine/atomic_file.hpp"
+#include "reference_engine/run_info.hpp"
 
 #include <array>
 #include <ctime>

@@ -1,13 +1,13 @@
 // boltzmann_profile: at r = 1 the column is in equilibrium at T0. Where it is dilute the density
 // falls off barometrically, n ∝ exp(-m g z / k_B T0); in a denser column it follows hydrostatic
 // balance dp/dz = -n m g with Henderson's hard-disk equation of state (hard_disk_eos.hpp).
-#include "../cases.hpp"
-#include "../ensemble.hpp"
-#include "../hard_disk_eos.hpp"
+#include "analysis/statistics.hpp"
 #include "barometric_rate.hpp"
-#include "column_scenes.hpp"
-#include "statistics.hpp"
-#include "statistics_helpers.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/ensemble.hpp"
+#include "measure/statistics_helpers.hpp"
+#include "verification/cases.hpp"
+#include "verification/hard_disk_eos.hpp"
 
 #include <cmath>
 

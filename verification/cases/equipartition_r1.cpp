@@ -3,11 +3,11 @@
 //   <m v_x^2> = (1 - 1/N) k_B T0,  <m v_z^2> = k_B T0 at every height,
 //   K = (1 - 1/(2N)) k_B T0 per disk,  M <V_z^2> = 2 K_COMz = k_B T0,
 // and Maxwellian velocity distributions with those variances.
-#include "../cases.hpp"
-#include "../ensemble.hpp"
-#include "../hard_disk_eos.hpp"
-#include "column_scenes.hpp"
-#include "statistics_helpers.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/ensemble.hpp"
+#include "measure/statistics_helpers.hpp"
+#include "verification/cases.hpp"
+#include "verification/hard_disk_eos.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -10,10 +10,11 @@
 // chi'' through the same window, computed from C(t) (windowed_fdr.hpp): exact at any
 // resolution. The table also holds omega S / 2 k_B T0 at the spectrum's resolution, the form
 // plotted.
-#include "column_scenes.hpp"
-#include "fdr.hpp"
-#include "fdr_measurement.hpp"
-#include "fdr_reduction.hpp"
+#include "analysis/fdr.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/fdr_measurement.hpp"
+#include "measure/fdr_reduction.hpp"
+#include "verification/cases.hpp"
 
 #include <gsl/gsl_cdf.h>
 

@@ -12,9 +12,10 @@
 // column's memory. Realizations from one state share its slow fluctuations (the height's
 // autocorrelation is still ~0.05 after the 10 c/g each realization decorrelates), which no
 // spread within one state sees; across groups they are part of the spread.
-#include "column_scenes.hpp"
-#include "fdr_reduction.hpp"
-#include "statistics.hpp"
+#include "analysis/statistics.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/fdr_reduction.hpp"
+#include "verification/cases.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -4,9 +4,10 @@
 // (the paper's Eq. scps) is the same for every g, up to finite-density corrections of order
 // N_z m g sigma / k_B T (kept small here); and Z_bar = K_bar/(m g) + const (the paper's Fig. 3),
 // with a constant that is the same for every g to the same order.
-#include "column_scenes.hpp"
-#include "fdr_measurement.hpp"
-#include "statistics.hpp"
+#include "analysis/statistics.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/fdr_measurement.hpp"
+#include "verification/cases.hpp"
 
 #include <cmath>
 #include <cstddef>

@@ -3,11 +3,11 @@
 // runs, and its mean kinetic energy does not depend on t_c over a decade. (b) The response to
 // a gravity step at dg/g = 0.01, 0.1, 0.3 through the scaling relation: where the linear-
 // response estimate breaks (the paper's nonlinearity caveat); see response_linearity().
-#include "../cases.hpp"
-#include "../ensemble.hpp"
-#include "column_scenes.hpp"
-#include "errors.hpp"
-#include "statistics_helpers.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/ensemble.hpp"
+#include "measure/statistics_helpers.hpp"
+#include "reference_engine/errors.hpp"
+#include "verification/cases.hpp"
 
 #include <cmath>
 

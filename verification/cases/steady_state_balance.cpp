@@ -24,10 +24,10 @@
 //     (2 pi m k_B T0)^1/2 on average (both flux-weighted Maxwellians at T0). Its energy analogue
 //     is an identity: at r = 1 the injected energy is dE exactly, zero per collision on average.
 // The contact values are extrapolated from bins of sigma/32 (sigma/2 is a bin edge, exactly).
-#include "../cases.hpp"
-#include "../ensemble.hpp"
-#include "column_scenes.hpp"
-#include "statistics_helpers.hpp"
+#include "measure/column_scenes.hpp"
+#include "measure/ensemble.hpp"
+#include "measure/statistics_helpers.hpp"
+#include "verification/cases.hpp"
 
 #include <cmath>
 #include <numbers>

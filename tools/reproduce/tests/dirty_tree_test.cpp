@@ -1,5 +1,5 @@
 // A paper-scale campaign refuses a build with uncommitted changes unless told, and names it.
-#include "dirty_tree.hpp"
+#include "../dirty_tree.hpp"
 
 #include <gtest/gtest.h>
 
