@@ -25,3 +25,8 @@ add_test(NAME version_flag
           ${CMAKE_BINARY_DIR}/verification/verify ${CMAKE_BINARY_DIR}/tools/reproduce/reproduce
           ${PROJECT_SOURCE_DIR}/reference_engine/scenes/r1_small.toml)
 set_tests_properties(version_flag PROPERTIES LABELS programs)
+
+# The layers' include rules (docs/ARCHITECTURE.md), with a fake tree for each kind of violation.
+add_test(NAME include_rules
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/include_rules_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(include_rules PROPERTIES LABELS unit)
