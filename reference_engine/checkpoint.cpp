@@ -148,7 +148,12 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
     return std::move(out.bytes());
 }
 
-Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& source) {
+namespace {
+
+// The format version, after checking the magic, the version's range and the checksum; `body`:
+// the size without the checksum.
+std::uint32_t checked_version(const std::string& bytes, const std::string& source,
+                              std::size_t& body) {
     const std::size_t header = sizeof(magic) + sizeof(std::uint32_t);
     if (bytes.size() < header + sizeof(std::uint64_t) ||
         std::memcmp(bytes.data(), magic, sizeof(magic)) != 0)
@@ -159,25 +164,17 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
         throw ConfigError(source + ": checkpoint format version " + std::to_string(version) +
                           ": valid range [" + std::to_string(oldest_readable_checkpoint_version) +
                           ", " + std::to_string(checkpoint_format_version) + "]");
-    const std::size_t body = bytes.size() - sizeof(std::uint64_t);
+    body = bytes.size() - sizeof(std::uint64_t);
     std::uint64_t stored;
     std::memcpy(&stored, bytes.data() + body, sizeof(stored));
     if (stored != checksum(bytes.data(), body))
         throw ConfigError(source +
                           ": corrupt checkpoint (checksum mismatch: truncated or damaged)");
 
-    ByteReader in(bytes, body, source);
-    Checkpoint checkpoint;
-    checkpoint.scene_toml = in.get_string();
-    checkpoint.next_sample = in.get<std::uint64_t>();
-    const auto n = in.get<std::uint64_t>();
-    if (n == 0 || n > 10'000'000) in.corrupt("disk count " + std::to_string(n));
-    EngineState& s = checkpoint.state;
-    for (auto* array : {&s.x, &s.z, &s.vx, &s.vz, &s.local_time, &s.last_collision})
-        *array = in.get_vector<double>(n);
-    for (auto* array : {&s.counter, &s.wall_draws, &s.rapid_collisions})
-        *array = in.get_vector<std::uint64_t>(n);
-    s.cell = in.get_vector<std::uint32_t>(n);
+    return version;
+}
+
+void read_events(ByteReader& in, EngineState& s, std::uint64_t n, std::uint32_t version) {
     std::vector<std::vector<Event>*> event_arrays{&s.event, &s.candidate};
     if (version >= 4) event_arrays.push_back(&s.runner_up);
     for (auto* events : event_arrays) {
@@ -192,6 +189,15 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
             e.kind = static_cast<EventKind>(kind);
         }
     }
+}
+
+void read_engine_state(ByteReader& in, EngineState& s, std::uint64_t n, std::uint32_t version) {
+    for (auto* array : {&s.x, &s.z, &s.vx, &s.vz, &s.local_time, &s.last_collision})
+        *array = in.get_vector<double>(n);
+    for (auto* array : {&s.counter, &s.wall_draws, &s.rapid_collisions})
+        *array = in.get_vector<std::uint64_t>(n);
+    s.cell = in.get_vector<std::uint32_t>(n);
+    read_events(in, s, n, version);
     if (version < 4) { // no runner-up: the candidate's time bounds every other pair
         s.runner_up.resize(n);
         for (std::uint32_t i = 0; i < n; ++i)
@@ -207,6 +213,9 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
     s.same_time_events = in.get<std::uint64_t>();
     s.counts = in.get<EventCounts>();
     s.books = in.get<Bookkeeping>();
+}
+
+void read_run(ByteReader& in, Checkpoint& checkpoint, std::size_t body, std::uint32_t version) {
     checkpoint.in_progress = in.get<std::uint8_t>() != 0;
     checkpoint.run_start = in.get<double>();
     const auto samples = in.get<std::uint64_t>();
@@ -226,6 +235,21 @@ Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& s
         start.gravity_impulse = in.get<double>();
         if (known) checkpoint.run_start_totals = start;
     }
+}
+
+} // namespace
+
+Checkpoint deserialize_checkpoint(const std::string& bytes, const std::string& source) {
+    std::size_t body = 0;
+    const std::uint32_t version = checked_version(bytes, source, body);
+    ByteReader in(bytes, body, source);
+    Checkpoint checkpoint;
+    checkpoint.scene_toml = in.get_string();
+    checkpoint.next_sample = in.get<std::uint64_t>();
+    const auto n = in.get<std::uint64_t>();
+    if (n == 0 || n > 10'000'000) in.corrupt("disk count " + std::to_string(n));
+    read_engine_state(in, checkpoint.state, n, version);
+    read_run(in, checkpoint, body, version);
     return checkpoint;
 }
 

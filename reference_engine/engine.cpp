@@ -414,6 +414,190 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
     predict(i, kind);
 }
 
+[[gnu::always_inline]] inline void Engine::offer(EarliestPairs& pairs, const Event& e) {
+    auto earlier = [](const Event& a, const Event& b) {
+        return a.time < b.time || (a.time == b.time && a.partner < b.partner);
+    };
+    if (earlier(e, pairs.first)) {
+        pairs.second = pairs.first;
+        pairs.first = e;
+    } else if (earlier(e, pairs.second)) {
+        pairs.second = e;
+    }
+}
+
+// Disk j as a partner of the predicted disk: its contact time, offered to `pairs`. The periodic
+// image is the multiple of the width nearest to the disks' x distance now; neighbours in the cell
+// grid have it from how often each crossed the periodic edge since its stored state
+// (Disk::wraps) and which side column they are in: the same integer, so the same double, as
+// nearest_image() of the distance, without computing the distance.
+[[gnu::always_inline]] inline void Engine::offer_partner(const Predicting& d, std::uint32_t j,
+                                                         std::int32_t image_in_widths,
+                                                         EarliestPairs& pairs) const {
+    const Disk& dj = disk_[j];
+    const double image = width_ * static_cast<double>(image_in_widths + dj.wraps);
+    assert(image == nearest_image(dj.x + dj.vx * (now_ - dj.time) - d.x_now));
+    // Both disks at the later of their local times. One of the two shifts is exactly 0, and
+    // x + v * 0, z + 0 * (...) and vz - g * 0 are exact: the same numbers as moving only the
+    // earlier disk, without a branch that mispredicts half the time.
+    const double reference = std::max(d.time, dj.time);
+    const double back_i = reference - d.time, back_j = reference - dj.time;
+    const double dx = (dj.x + dj.vx * back_j) - (d.x + d.vx * back_i) - image;
+    double dz, dvz;
+    if (gravity_ == 0.0) { // the same numbers as below with g = 0, in fewer operations
+        dz = (dj.z + dj.vz * back_j) - (d.z + d.vz * back_i);
+        dvz = dj.vz - d.vz;
+    } else {
+        dz = height_at(j, back_j) - height_after(d.z, d.vz, gravity_, back_i);
+        dvz = vertical_velocity_after(dj.vz, gravity_, back_j) -
+              vertical_velocity_after(d.vz, gravity_, back_i);
+    }
+    const double tau = pair_contact_time(dx, dz, dj.vx - d.vx, dvz, sigma_);
+    if (tau == never) return;
+    offer(pairs, {std::max(now_, reference + tau), dj.counter, j, EventKind::pair});
+}
+
+// The oracle: every other disk, at its nearest image. A disk's own motion between predictions
+// is bounded by `reach` (its horizon event), so between two checks of a pair the relative x
+// displacement stays below width/2 - sigma and only the image nearest at the check can come
+// into contact.
+[[gnu::always_inline]] inline void Engine::search_all_pairs(const Predicting& d,
+                                                            EarliestPairs& pairs) const {
+    for (std::uint32_t j = 0; j < disk_.size(); ++j) {
+        if (j == d.i) continue;
+        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
+        offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
+    }
+}
+
+// The oracle's events other than pairs: both walls, and the horizon of its all-pairs search.
+[[gnu::always_inline]] inline Event
+Engine::oracle_wall_and_horizon_events(const Predicting& d) const {
+    Event other{never, 0, d.i, EventKind::none};
+    consider_walls(d, true, true, other);
+    const double reach = 0.45 * (0.5 * width_ - sigma_);
+    if (d.vx != 0.0) consider(now_ + reach / std::fabs(d.vx), EventKind::horizon, other);
+    return other;
+}
+
+// The wall contacts of the predicted disk (those asked for) into `other` (the earliest wins;
+// a tie keeps the first considered).
+[[gnu::always_inline]] inline void Engine::consider_walls(const Predicting& d, bool bottom,
+                                                          bool top, Event& other) const {
+    if (bottom)
+        consider(std::max(now_, d.time + fall_time(d.z - 0.5, d.vz, gravity_)),
+                 EventKind::bottom_wall, other);
+    if (top && scene_.top_wall_height)
+        consider(std::max(now_, d.time + rise_time(top_contact_height_ - d.z, d.vz, gravity_)),
+                 EventKind::top_wall, other);
+}
+
+[[gnu::always_inline]] inline Engine::CellPlace Engine::cell_place(std::uint32_t i) const {
+    CellPlace p;
+    const std::uint32_t cell = cell_[i];
+    p.column = grid_.column_of(cell);
+    p.row = grid_.row_of(cell);
+    const std::uint32_t columns = grid_.columns();
+    p.left = p.column == 0 ? columns - 1 : p.column - 1;
+    p.right = p.column + 1 == columns ? 0 : p.column + 1;
+    // Each column's periodic image for this disk, once per prediction: the left column of
+    // column 0 is the last one, one width further on (and mirrored on the right).
+    const std::int32_t own_wraps = disk_[i].wraps;
+    p.image_left = (p.column == 0 ? 1 : 0) - own_wraps;
+    p.image_centre = -own_wraps;
+    p.image_right = (p.column + 1 == columns ? -1 : 0) - own_wraps;
+    return p;
+}
+
+// The cell engine's events other than pairs: the walls its row can reach and its cell exits.
+[[gnu::always_inline]] inline Event Engine::wall_and_cell_exit_events(const Predicting& d,
+                                                                      const CellPlace& p) const {
+    Event other{never, 0, d.i, EventKind::none};
+    const std::uint32_t rows = grid_.rows();
+    const double w = grid_.cell_width(), h = grid_.cell_height();
+    // A wall whose contact height is half a diameter or more beyond the row's edge is reached
+    // only after the disk has left the row, whose crossing predicts afresh: its time could
+    // never be the earliest, so it is not computed (most rows of a column).
+    consider_walls(d, p.row * h < 0.5 + 0.5 * sigma_,
+                   p.row + 1 == rows || (p.row + 1) * h > top_contact_height_ - 0.5 * sigma_,
+                   other);
+    // Cell exits only decide cell membership, so they are computed from now.
+    const double age = now_ - d.time;
+    double offset = d.x_now - p.column * w; // position within the column, periodic
+    offset -= nearest_image(offset);
+    const double z_now = height_at(d.i, age);
+    const double vz_now = vertical_velocity_after(d.vz, gravity_, age);
+    consider(now_ + linear_exit_time(offset, d.vx, 0.0, w),
+             d.vx > 0.0 ? EventKind::cell_x_plus : EventKind::cell_x_minus, other);
+    if (p.row + 1 < rows)
+        consider(now_ + rise_time((p.row + 1) * h - z_now, vz_now, gravity_),
+                 EventKind::cell_z_plus, other);
+    if (p.row > 0)
+        consider(now_ + fall_time(z_now - p.row * h, vz_now, gravity_), EventKind::cell_z_minus,
+                 other);
+    return other;
+}
+
+// Every disk in cell (c, r) but the predicted one, at the column's image.
+[[gnu::always_inline]] inline void Engine::scan_cell(const Predicting& d, std::uint32_t c,
+                                                     std::uint32_t r, std::int32_t image_in_widths,
+                                                     EarliestPairs& pairs) const {
+    for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none; j = grid_.next(j))
+        if (j != d.i) offer_partner(d, j, image_in_widths, pairs);
+}
+
+[[gnu::always_inline]] inline void Engine::scan_row(const Predicting& d, const CellPlace& p,
+                                                    std::uint32_t r, EarliestPairs& pairs) const {
+    scan_cell(d, p.left, r, p.image_left, pairs);
+    scan_cell(d, p.column, r, p.image_centre, pairs);
+    scan_cell(d, p.right, r, p.image_right, pairs);
+}
+
+// The two pairs kept from the last full search, a stale one (its partner has moved since)
+// replaced by the lower bound the runner-up carries.
+[[gnu::always_inline]] inline Engine::EarliestPairs Engine::kept_candidates(std::uint32_t i) const {
+    const Event &best = candidate_[i], &next = runner_up_[i];
+    const Event bound{next.time, 0, i, EventKind::none};
+    if (best.kind == EventKind::pair && !current(best))
+        return {current(next) ? next : bound, bound};
+    return {best, current(next) ? next : bound};
+}
+
+// The cell search. A full one (reason none) scans the 3 x 3 cells around the disk. After a
+// cell crossing only the cells that came into reach are new: the pairs kept from the last
+// search are reused (kept_candidates). The order of the scans does not matter: offer() keeps
+// the two earliest by a total order (time, then partner), and each neighbour sits in one cell.
+[[gnu::always_inline]] inline void Engine::search_cells(const Predicting& d, const CellPlace& p,
+                                                        EventKind reason,
+                                                        EarliestPairs& pairs) const {
+    const std::uint32_t rows = grid_.rows();
+    const std::uint32_t row_low = p.row > 0 ? p.row - 1 : 0;
+    const std::uint32_t row_high = p.row + 1 < rows ? p.row + 1 : p.row;
+    if (reason == EventKind::none) {
+        for (std::uint32_t r = row_low; r <= row_high; ++r) scan_row(d, p, r, pairs);
+        return;
+    }
+    pairs = kept_candidates(d.i);
+    switch (reason) {
+    case EventKind::cell_x_plus:
+    case EventKind::cell_x_minus: {
+        const bool to_right = reason == EventKind::cell_x_plus;
+        for (std::uint32_t r = row_low; r <= row_high; ++r)
+            scan_cell(d, to_right ? p.right : p.left, r, to_right ? p.image_right : p.image_left,
+                      pairs);
+        break;
+    }
+    case EventKind::cell_z_plus:
+    case EventKind::cell_z_minus: {
+        const bool up = reason == EventKind::cell_z_plus;
+        if (up ? p.row + 1 < rows : p.row > 0) scan_row(d, p, up ? p.row + 1 : p.row - 1, pairs);
+        break;
+    }
+    default: // an invalidated pair: no new neighbours
+        break;
+    }
+}
+
 // Event times that matter for the physics (pairs, walls) are computed from the disks' stored
 // states at their local times, not from "now": the result then does not depend on when the
 // prediction is made (cell crossing, invalidation, horizon), only on the two trajectories.
@@ -429,159 +613,25 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
 // pairs left are with unchanged partners, whose times are the ones found before. Past a stale
 // pair only a lower bound on the next one is known: an event of kind none at that time, which
 // makes a full search when it is reached.
+//
+// The next event of disk i: the earliest of its pair events and its wall, cell-exit or
+// horizon events (a tie goes to the latter: a fixed order), queued at its time.
 void Engine::predict(std::uint32_t i, EventKind reason) {
-    Event other{never, 0, i, EventKind::none}; // walls, cell exits, horizon
-    auto consider = [&](double t, EventKind kind) {
-        if (t < other.time) other = {t, 0, i, kind};
-    };
-    const double ti = disk_[i].time, xi = disk_[i].x, zi = disk_[i].z, vxi = disk_[i].vx,
-                 vzi = disk_[i].vz;
-    const double age = now_ - ti;
-    const double xi_now = xi + vxi * age;
-    auto consider_walls = [&](bool bottom, bool top) {
-        if (bottom)
-            consider(std::max(now_, ti + fall_time(zi - 0.5, vzi, gravity_)),
-                     EventKind::bottom_wall);
-        if (top && scene_.top_wall_height)
-            consider(std::max(now_, ti + rise_time(top_contact_height_ - zi, vzi, gravity_)),
-                     EventKind::top_wall);
-    };
-
-    Event pair{never, 0, i, EventKind::none}, runner_up{never, 0, i, EventKind::none};
-    auto offer = [&](const Event& e) { // keeps the two earliest, ties to the lower partner
-        auto earlier = [](const Event& a, const Event& b) {
-            return a.time < b.time || (a.time == b.time && a.partner < b.partner);
-        };
-        if (earlier(e, pair)) {
-            runner_up = pair;
-            pair = e;
-        } else if (earlier(e, runner_up)) {
-            runner_up = e;
-        }
-    };
-    const bool free_flight = gravity_ == 0.0;
-    // The periodic image: the multiple of the width nearest to the disks' x distance now.
-    // Neighbours in the cell grid have it from how often each crossed the periodic edge since
-    // its stored state (Disk::wraps) and which side column they are in: the same integer, so
-    // the same double, as nearest_image() of the distance, without computing the distance.
-    auto consider_partner = [&](std::uint32_t j, std::int32_t image_in_widths) {
-        const double tj = disk_[j].time;
-        const double image = width_ * static_cast<double>(image_in_widths + disk_[j].wraps);
-        assert(image == nearest_image(disk_[j].x + disk_[j].vx * (now_ - tj) - xi_now));
-        // Both disks at the later of their local times. One of the two shifts is exactly 0,
-        // and x + v * 0, z + 0 * (...) and vz - g * 0 are exact: the same numbers as moving
-        // only the earlier disk, without a branch that mispredicts half the time.
-        const double reference = std::max(ti, tj);
-        const double back_i = reference - ti, back_j = reference - tj;
-        const double dx = (disk_[j].x + disk_[j].vx * back_j) - (xi + vxi * back_i) - image;
-        double dz, dvz;
-        if (free_flight) { // the same numbers as below with g = 0, in fewer operations
-            dz = (disk_[j].z + disk_[j].vz * back_j) - (zi + vzi * back_i);
-            dvz = disk_[j].vz - vzi;
-        } else {
-            dz = height_at(j, back_j) - height_after(zi, vzi, gravity_, back_i);
-            dvz = vertical_velocity_after(disk_[j].vz, gravity_, back_j) -
-                  vertical_velocity_after(vzi, gravity_, back_i);
-        }
-        const double tau = pair_contact_time(dx, dz, disk_[j].vx - vxi, dvz, sigma_);
-        if (tau == never) return;
-        const double t = std::max(now_, reference + tau);
-        offer({t, disk_[j].counter, j, EventKind::pair});
-    };
-
+    const Disk& di = disk_[i];
+    const Predicting d{i, di.time, di.x, di.z, di.vx, di.vz, di.x + di.vx * (now_ - di.time)};
+    EarliestPairs pairs{{never, 0, i, EventKind::none}, {never, 0, i, EventKind::none}};
+    Event other;
     if (options_.oracle) {
-        // A disk's own motion between predictions is bounded by `reach`, so between two
-        // checks of a pair the relative x displacement stays below width/2 - sigma and only
-        // the image nearest at the check can come into contact.
-        consider_walls(true, true);
-        const double reach = 0.45 * (0.5 * width_ - sigma_);
-        if (vxi != 0.0) consider(now_ + reach / std::fabs(vxi), EventKind::horizon);
-        for (std::uint32_t j = 0; j < disk_.size(); ++j) {
-            if (j == i) continue;
-            const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - xi_now;
-            consider_partner(j, nearest_image_in_widths(raw_now) - disk_[j].wraps);
-        }
+        other = oracle_wall_and_horizon_events(d);
+        search_all_pairs(d, pairs);
     } else {
-        const std::uint32_t cell = cell_[i];
-        const std::uint32_t column = grid_.column_of(cell), row = grid_.row_of(cell);
-        const std::uint32_t columns = grid_.columns(), rows = grid_.rows();
-        const double w = grid_.cell_width(), h = grid_.cell_height();
-        // A wall whose contact height is half a diameter or more beyond the row's edge is
-        // reached only after the disk has left the row, whose crossing predicts afresh: its
-        // time could never be the earliest, so it is not computed (most rows of a column).
-        consider_walls(row * h < 0.5 + 0.5 * sigma_,
-                       row + 1 == rows || (row + 1) * h > top_contact_height_ - 0.5 * sigma_);
-        // Cell exits only decide cell membership, so they are computed from now.
-        double offset = xi_now - column * w; // position within the column, periodic
-        offset -= nearest_image(offset);
-        const double zi_now = height_at(i, age);
-        const double vzi_now = vertical_velocity_after(vzi, gravity_, age);
-        consider(now_ + linear_exit_time(offset, vxi, 0.0, w),
-                 vxi > 0.0 ? EventKind::cell_x_plus : EventKind::cell_x_minus);
-        if (row + 1 < rows)
-            consider(now_ + rise_time((row + 1) * h - zi_now, vzi_now, gravity_),
-                     EventKind::cell_z_plus);
-        if (row > 0)
-            consider(now_ + fall_time(zi_now - row * h, vzi_now, gravity_),
-                     EventKind::cell_z_minus);
-
-        const std::uint32_t left = column == 0 ? columns - 1 : column - 1;
-        const std::uint32_t right = column + 1 == columns ? 0 : column + 1;
-        // Each column's periodic image for this disk, once per prediction: the left column of
-        // column 0 is the last one, one width further on (and mirrored on the right).
-        const std::int32_t own_wraps = disk_[i].wraps;
-        const std::int32_t image_left = (column == 0 ? 1 : 0) - own_wraps;
-        const std::int32_t image_centre = -own_wraps;
-        const std::int32_t image_right = (column + 1 == columns ? -1 : 0) - own_wraps;
-        auto scan = [&](std::uint32_t c, std::uint32_t r, std::int32_t image_in_widths) {
-            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
-                 j = grid_.next(j))
-                if (j != i) consider_partner(j, image_in_widths);
-        };
-        auto scan_row = [&](std::uint32_t r) {
-            scan(left, r, image_left);
-            scan(column, r, image_centre);
-            scan(right, r, image_right);
-        };
-        const std::uint32_t row_low = row > 0 ? row - 1 : 0;
-        const std::uint32_t row_high = row + 1 < rows ? row + 1 : row;
-        // The order of the scans does not matter: offer() keeps the two earliest by a total
-        // order (time, then partner), and each neighbour sits in one cell.
-        if (reason == EventKind::none) {
-            for (std::uint32_t r = row_low; r <= row_high; ++r) scan_row(r);
-        } else {
-            const Event &best = candidate_[i], &next = runner_up_[i];
-            const Event bound{next.time, 0, i, EventKind::none};
-            if (best.kind == EventKind::pair && !current(best)) {
-                pair = current(next) ? next : bound;
-                runner_up = bound;
-            } else {
-                pair = best;
-                runner_up = current(next) ? next : bound;
-            }
-            switch (reason) {
-            case EventKind::cell_x_plus:
-            case EventKind::cell_x_minus: {
-                const bool to_right = reason == EventKind::cell_x_plus;
-                for (std::uint32_t r = row_low; r <= row_high; ++r)
-                    scan(to_right ? right : left, r, to_right ? image_right : image_left);
-                break;
-            }
-            case EventKind::cell_z_plus:
-            case EventKind::cell_z_minus: {
-                const bool up = reason == EventKind::cell_z_plus;
-                if (up ? row + 1 < rows : row > 0) scan_row(up ? row + 1 : row - 1);
-                break;
-            }
-            default: // an invalidated pair: no new neighbours
-                break;
-            }
-        }
+        const CellPlace place = cell_place(i);
+        other = wall_and_cell_exit_events(d, place);
+        search_cells(d, place, reason, pairs);
     }
-    candidate_[i] = pair;
-    runner_up_[i] = runner_up;
-    // Ties between a pair and a wall or cell event go to the latter (fixed order).
-    const Event& best = pair.time < other.time ? pair : other;
+    candidate_[i] = pairs.first;
+    runner_up_[i] = pairs.second;
+    const Event& best = pairs.first.time < other.time ? pairs.first : other;
     assert(best.time >= now_);
     event_[i] = best;
     queue_update(i, best.time);

@@ -151,6 +151,38 @@ class Engine {
     void process(std::uint32_t i);
     void advance(std::uint32_t i);
     void predict(std::uint32_t i, EventKind reason = EventKind::none);
+    // predict()'s steps. The predicted disk's state at its local time, read once:
+    struct Predicting {
+        std::uint32_t i;
+        double time, x, z, vx, vz, x_now;
+    };
+    // The two earliest pair events found so far (ties to the lower partner).
+    struct EarliestPairs {
+        Event first, second;
+    };
+    static void offer(EarliestPairs& pairs, const Event& e);
+    EarliestPairs kept_candidates(std::uint32_t i) const;
+    // The disk's cell, its neighbour columns and the periodic image of each, in widths.
+    struct CellPlace {
+        std::uint32_t column = 0, row = 0, left = 0, right = 0;
+        std::int32_t image_left = 0, image_centre = 0, image_right = 0;
+    };
+    static void consider(double t, EventKind kind, Event& other) {
+        if (t < other.time) other = {t, 0, other.partner, kind};
+    }
+    void consider_walls(const Predicting& d, bool bottom, bool top, Event& other) const;
+    Event oracle_wall_and_horizon_events(const Predicting& d) const;
+    Event wall_and_cell_exit_events(const Predicting& d, const CellPlace& p) const;
+    CellPlace cell_place(std::uint32_t i) const;
+    void offer_partner(const Predicting& d, std::uint32_t j, std::int32_t image_in_widths,
+                       EarliestPairs& pairs) const;
+    void search_all_pairs(const Predicting& d, EarliestPairs& pairs) const;
+    void search_cells(const Predicting& d, const CellPlace& p, EventKind reason,
+                      EarliestPairs& pairs) const;
+    void scan_cell(const Predicting& d, std::uint32_t c, std::uint32_t r,
+                   std::int32_t image_in_widths, EarliestPairs& pairs) const;
+    void scan_row(const Predicting& d, const CellPlace& p, std::uint32_t r,
+                  EarliestPairs& pairs) const;
     // A pair event whose partner's velocity has not changed since it was predicted.
     bool current(const Event& e) const {
         return e.kind == EventKind::pair && disk_[e.partner].counter == e.partner_counter;

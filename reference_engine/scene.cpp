@@ -26,8 +26,8 @@ std::string format_number(double value) {
     const double size = std::fabs(value);
     const auto format = (size == 0.0 || (size >= 1e-4 && size < 1e15)) ? std::chars_format::fixed
                                                                        : std::chars_format::general;
-    const auto end = std::to_chars(text, text + sizeof text, value, format).ptr;
-    return std::string(text, end);
+    const char* const end = std::to_chars(text, text + sizeof text, value, format).ptr;
+    return {text, static_cast<std::size_t>(end - text)};
 }
 
 std::string describe(const toml::node& node) {
@@ -294,8 +294,9 @@ double cell_size_for(const Scene& scene) {
     return 1.0;
 }
 
-Scene parse_scene(const std::string& toml_text, const std::string& source,
-                  const std::vector<SceneOverride>& overrides) {
+namespace {
+
+toml::table parse_toml(const std::string& toml_text, const std::string& source) {
     toml::table root;
     try {
         root = toml::parse(toml_text, source);
@@ -305,13 +306,10 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
                           std::to_string(where.column) +
                           ": malformed TOML: " + std::string(error.description()));
     }
-    for (const auto& change : overrides) apply_override(root, change, source);
+    return root;
+}
 
-    Scene scene;
-    scene.source = source;
-    SceneReader read(root, source);
-    const double inf = std::numeric_limits<double>::infinity();
-
+void read_system(SceneReader& read, Scene& scene) {
     read.integer("system", "particles", scene.particles, 1, 10'000'000);
     read.number("system", "width", scene.width, 4.0, 1e7);
     read.number("system", "gravity", scene.gravity, 0.0, 1e3);
@@ -331,7 +329,9 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
         read.number("system", "top_wall_height", top, 1.0, 1e9, true, false);
         if (top > 1.0) scene.top_wall_height = top;
     }
+}
 
+void read_initial_and_run(SceneReader& read, Scene& scene) {
     read.number("initial", "area_fraction", scene.initial_area_fraction, 0.0, 0.7, true, false);
     if (auto path = read.text("initial", "checkpoint")) scene.initial_checkpoint = *path;
 
@@ -342,7 +342,9 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     read.integer("run", "seed", scene.seed, 0, std::numeric_limits<std::int64_t>::max());
     read.integer("run", "realization", scene.realization, 0,
                  std::numeric_limits<std::int64_t>::max());
+}
 
+void read_gravity_step(SceneReader& read, Scene& scene) {
     if (read.has_table("gravity_step")) {
         GravityStep step;
         step.time = -1.0;
@@ -355,7 +357,9 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
             read.fail("gravity_step.delta", "(missing)", "required when [gravity_step] is given");
         scene.gravity_step = step;
     }
+}
 
+void read_collapse_and_numerics(SceneReader& read, Scene& scene) {
     read.number("collapse", "tc_model_time", scene.tc_model_time, 0.0, 1.0);
     read.number("collapse", "watchdog_interval", scene.watchdog_interval, 0.0, 1.0, true, false);
     read.integer("collapse", "watchdog_collisions", scene.watchdog_collisions, 10,
@@ -368,9 +372,9 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
                   "valid range 0 (automatic) or [1, 1e6]: a cell narrower than a disk "
                   "would miss contacts");
     read.number("numerics", "grid_height", scene.grid_height, 0.0, 1e9);
-    read.reject_unknown_keys();
+}
 
-    // Required fields and the relations between fields.
+void require_fields(SceneReader& read) {
     auto required = [&](const char* table, const char* key) {
         if (!read.find(table, key))
             read.fail(std::string(table) + "." + key, "(missing)", "required field");
@@ -379,8 +383,10 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
     required("system", "width");
     required("system", "gravity");
     required("run", "duration");
-    read.throw_if_problems();
+}
 
+// The relations between fields, once each field is within its own range.
+void check_relations(SceneReader& read, const Scene& scene) {
     if (scene.gravity == 0.0 && !scene.top_wall_height)
         read.fail("system.gravity", "0",
                   "g = 0 needs a top wall (system.top_wall_height), "
@@ -427,7 +433,26 @@ Scene parse_scene(const std::string& toml_text, const std::string& source,
                           format_number(*scene.top_wall_height) + ": valid range [1, " +
                           format_number(capacity) + "]");
     }
-    (void)inf;
+}
+
+} // namespace
+
+Scene parse_scene(const std::string& toml_text, const std::string& source,
+                  const std::vector<SceneOverride>& overrides) {
+    toml::table root = parse_toml(toml_text, source);
+    for (const auto& change : overrides) apply_override(root, change, source);
+
+    Scene scene;
+    scene.source = source;
+    SceneReader read(root, source);
+    read_system(read, scene);
+    read_initial_and_run(read, scene);
+    read_gravity_step(read, scene);
+    read_collapse_and_numerics(read, scene);
+    read.reject_unknown_keys();
+    require_fields(read);
+    read.throw_if_problems();
+    check_relations(read, scene);
     read.throw_if_problems();
     return scene;
 }
