@@ -656,21 +656,23 @@ def markdown(summary):
         "**Not calibrated yet:** %s." % (", ".join("`%s`" % c for c in summary["not_calibrated"])
                                          or "none"),
         "",
-        "To rerun or extend (seeds already present are skipped, so a larger `--seeds` adds "
-        "seeds; `--cases all` calibrates every case; the harness prints the planned cost "
-        "before it starts):",
+        "The kept results of every seed (`run.json`, `summary.json`, `checks.tsv`) are in "
+        "`verification/calibration/CASE/seed_S/`. To rerun or extend them (seeds already "
+        "present are skipped, so a larger `--seeds` adds seeds; `--cases all` calibrates every "
+        "case; the harness prints the planned cost before it starts):",
         "",
         "```sh",
         "/usr/bin/python3 verification/calibrate.py --verify build/release/verification/verify \\",
-        "    --cases %s --seeds %d --threads 1 --out CAL_DIR \\" % (
+        "    --cases %s --seeds %d --threads 2 --prune --out verification/calibration \\" % (
             ",".join(c["case"] for c in summary["cases"]) or "all",
             max([c["seed_count"] for c in summary["cases"]] or [100])),
         "    --markdown verification/CALIBRATION.md --json verification/calibration.json",
         "```",
         "",
-        "`CAL_DIR` (outside the repository) holds one folder per case and seed, each the output "
-        "of `verify --seed S` plus `run.json` (exit code, wall time); `--summarize CAL_DIR` "
-        "rewrites the summary alone.",
+        "`--summarize verification/calibration` rewrites the summary alone. Without `--prune` "
+        "each seed folder keeps verify's whole output, which "
+        "`verification/calibrate_golden.py` needs to measure the golden tests over the same "
+        "seeds (GOLDEN_CALIBRATION.md).",
         "",
         "## Method",
         "",
