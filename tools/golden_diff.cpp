@@ -24,7 +24,7 @@
 //               different quantities). --rows-per-dof PREFIX=K: in columns starting
 //               with PREFIX neighbouring rows are correlated over about K rows (a smoothed or
 //               cumulative curve): their sum of z^2 is compared as K chi^2 with rows / K
-//               degrees of freedom.
+//               degrees of freedom; PREFIX may name its table, TABLE.tsv:PREFIX.
 //               In a checks table (columns power and passed) a power row, the check that a
 //               deliberately wrong input fails, is compared by its `passed` alone: how far the
 //               wrong input lands is not a regression target (its z spreads by ~|z|/sqrt(2R)).
@@ -237,8 +237,10 @@ void chi_square_check(const std::string& name, const std::string& column,
     if (z.size() < 2) return;
     double sum = 0.0;
     for (const double v : z) sum += v * v;
-    const double k =
-        std::min(by_prefix(options.rows_per_dof, column, 1.0), static_cast<double>(z.size()));
+    // A prefix qualified by its table ("table.tsv:PREFIX") before an unqualified one.
+    const double k = std::min(by_prefix(options.rows_per_dof, name + ":" + column,
+                                        by_prefix(options.rows_per_dof, column, 1.0)),
+                              static_cast<double>(z.size()));
     const double dof = static_cast<double>(z.size()) / k;
     const double limit = k * gsl_cdf_chisq_Qinv(rate, dof);
     if (options.chi_square_report)

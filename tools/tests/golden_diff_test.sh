@@ -111,6 +111,8 @@ grep -q "column S: sum of z^2 over 50 rows 112.5" "$work/out" ||
 grep -q "row .* column S:" "$work/out" && { echo "a single cell failed:" >&2; cat "$work/out" >&2; exit 1; }
 expect 0 "$work/x_scatter.tsv" "$work/x_old.tsv" --error-blocks 50
 expect 0 "$work/x_shift.tsv" "$work/x_old.tsv" --error-blocks 50 --rows-per-dof S=10
+expect 0 "$work/x_shift.tsv" "$work/x_old.tsv" --error-blocks 50 --rows-per-dof x_old.tsv:S=10
+expect 1 "$work/x_shift.tsv" "$work/x_old.tsv" --error-blocks 50 --rows-per-dof other.tsv:S=10
 expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --rows-per-dof S=0.5
 expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --rows-per-dof =3
 expect 2 "$work/x_shift.tsv" "$work/x_old.tsv" --tolerance S=x,1
