@@ -14,6 +14,8 @@
 #include "measure/column_scenes.hpp"
 #include "measure/fdr_measurement.hpp"
 #include "measure/fdr_reduction.hpp"
+#include "measure/fdr_sum_rule.hpp"
+#include "measure/fdr_time_domain.hpp"
 #include "verification/cases.hpp"
 
 #include <gsl/gsl_cdf.h>
@@ -206,8 +208,9 @@ Check band_check(const std::string& name, const analysis::ChiSquareSummary& s, d
 }
 
 std::vector<Check> checks(const Measured& m, const FdrTemperatureFit& t, const Design& d) {
-    // Budget: T_eff, T_FDR and the band chi^2 share the case's false-failure rate.
-    const double rate = case_false_failure_rate / 3;
+    // Budget: T_eff, T_FDR, the band chi^2, the sum rule and the FDR in time share the case's
+    // false-failure rate.
+    const double rate = case_false_failure_rate / 5;
     const double threshold = z_threshold(rate, 1, static_cast<int>(d.groups) - 1);
     const double one_sided = gsl_cdf_ugaussian_Qinv(rate);
     auto band = [&](double temperature) {
@@ -264,6 +267,96 @@ Table fdr_table(const Measured& m, const Design& d, double c_over_g) {
                               chi.minus.imag_part[j], chi.minus.imag_error[j], spectrum.power[k],
                               spectrum.standard_error[k]});
     }
+    return table;
+}
+
+// The FDR without the band fit: the first moments of both sides below the band's top (the sum
+// rule, docs/fdr_sum_rule.md), and the FDR in time, R(t) = (C(0) - C(t)) / T_eff at lags every
+// c/g up to the records' end (no Fourier transform, no window). At r = 1 both are exact.
+struct Diagnostics {
+    SumRule sum_rule;
+    TimeDomainReduction in_time;
+};
+
+Diagnostics diagnose(const Design& d, const Records& records, const Measured& m, double c_over_g) {
+    Diagnostics out;
+    out.sum_rule =
+        sum_rule(m.stationary, m.response, m.grid, c_over_g, static_cast<double>(d.scene.particles),
+                 d.relative_step, {2.0, 4.0, 8.0, 12.0});
+    out.in_time = fdr_in_time(d.scene, records.stationary, records.plus, records.minus,
+                              m.stationary, c_over_g, d.relative_step, d.groups, 1.0);
+    return out;
+}
+
+// Hotelling's test of the FDR in time at every lag against `expected` (0: the FDR), as a z of
+// its p-value.
+Check time_check(const std::string& name, const TimeDomainFdr& fdr,
+                 const std::vector<double>& expected, double threshold, bool power) {
+    std::vector<std::size_t> lags(fdr.difference.size());
+    for (std::size_t i = 0; i < lags.size(); ++i) lags[i] = i;
+    const auto test = joint_time_test(fdr, lags, expected);
+    if (!test) throw std::logic_error("r1_equilibrium: no joint test of the FDR in time");
+    const double z = gsl_cdf_ugaussian_Qinv(std::max(test->p_value, 1e-300));
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "Hotelling T^2 = %.1f over %zu lags (to %.0f c/g) and %zu groups, p = %.3g",
+                  test->t_square, test->points, fdr.lag_hat.back(), test->groups, test->p_value);
+    return Check{name, z, 1.0, 0.0, 0.0, threshold, power, note};
+}
+
+std::vector<Check> diagnostic_checks(const Diagnostics& g, const Design& d) {
+    const double rate = case_false_failure_rate / 5;
+    const double threshold = z_threshold(rate, 1, static_cast<int>(d.groups) - 1);
+    const double one_sided = gsl_cdf_ugaussian_Qinv(rate);
+    // The sum rule below omega_hat = 4 (higher cutoffs add the noisy tail of omega chi''), in
+    // units of its full value pi / 2M; power: the fluctuation side at T = 0.7 T_eff.
+    const SumRuleRow& row = g.sum_rule.rows.at(1);
+    const double unit = g.sum_rule.value;
+    const double wrong = row.response.value - row.fluctuation.value / 0.7;
+    // The FDR in time; power: (C(0) - C) / (0.8 T_eff), 1.25 times the fluctuation side.
+    const TimeDomainFdr& fdr = g.in_time.fdr;
+    std::vector<double> zero(fdr.difference.size(), 0.0), cold(fdr.difference.size());
+    for (std::size_t i = 0; i < cold.size(); ++i) cold[i] = 0.25 * fdr.fluctuation[i];
+    const std::string sum_note =
+        "int_0^omega_c omega chi'' d omega minus int_0^omega_c omega (omega S / 2 T_eff) d omega "
+        "at omega_hat_c = 4, over pi / 2M; paired jackknife over " +
+        std::to_string(d.groups) + " groups, the +-dg remainder bound in quadrature";
+    return {{"sum rule: first moments of chi'' and omega S / 2 T_eff agree [pi / 2M]",
+             row.difference / unit, row.difference_error / unit, 0.0, 0.0, threshold, false,
+             sum_note},
+            time_check("FDR in time: R(t) = (C(0) - C(t)) / T_eff (z of p)", fdr, zero, one_sided,
+                       false),
+            {"POWER sum rule with T = 0.7 T_eff", wrong / unit, row.difference_error / unit, 0.0,
+             0.0, threshold, true, "a 30% wrong temperature must fail"},
+            time_check("POWER FDR in time at T = 0.8 T_eff", fdr, cold, one_sided, true)};
+}
+
+Table sum_rule_table(const SumRule& s) {
+    Table table{"sum_rule",
+                {"cutoff_hat", "response", "response_error", "fluctuation", "fluctuation_error",
+                 "difference", "difference_error"},
+                {},
+                "int_0^omega_c omega chi'' d omega (response) and int_0^omega_c omega (omega S / "
+                "2 T_eff) d omega (fluctuation) below omega_hat_c = omega_c c/g, over their "
+                "common limit pi / 2M"};
+    for (const SumRuleRow& r : s.rows)
+        table.rows.push_back({r.cutoff_hat, r.response.value / s.value,
+                              r.response.total_error() / s.value, r.fluctuation.value / s.value,
+                              r.fluctuation.error / s.value, r.difference / s.value,
+                              r.difference_error / s.value});
+    return table;
+}
+
+Table time_table(const TimeDomainFdr& f) {
+    Table table{"fdr_in_time",
+                {"lag_hat", "response", "response_error", "fluctuation", "fluctuation_error",
+                 "difference", "difference_error"},
+                {},
+                "R(t) = -<dZ(t)> / (M dg) (+-dg average through the scaling relation) and "
+                "(C(0) - C(t)) / T_eff [sigma^2 / (k_B T0)] at lags t = lag_hat g/c"};
+    for (std::size_t i = 0; i < f.lag.size(); ++i)
+        table.rows.push_back({f.lag_hat[i], f.response[i], f.response_error[i], f.fluctuation[i],
+                              f.fluctuation_error[i], f.difference[i], f.difference_error[i]});
     return table;
 }
 
@@ -342,9 +435,12 @@ CaseResult r1_equilibrium(const CaseOptions& options) {
     const Records records = run(d, c_over_g, options);
     const Measured m = measure(d, records, c_over_g);
     const FdrTemperatureFit t = fit_temperature(m, d);
+    const Diagnostics g = diagnose(d, records, m, c_over_g);
     CaseResult result;
     result.checks = checks(m, t, d);
-    result.tables = {fdr_table(m, d, c_over_g), relaxation_table(m)};
+    for (const Check& c : diagnostic_checks(g, d)) result.checks.push_back(c);
+    result.tables = {fdr_table(m, d, c_over_g), relaxation_table(m), sum_rule_table(g.sum_rule),
+                     time_table(g.in_time.fdr)};
     result.notes = notes(m, t, d, c_over_g);
     result.events = m.stationary.events + m.response.events;
     return result;
