@@ -9,6 +9,8 @@
 #include "analysis/windowed_fdr.hpp"
 #include "measure/fdr_measurement.hpp"
 #include "measure/fdr_reduction.hpp"
+#include "measure/fdr_sum_rule.hpp"
+#include "measure/fdr_time_domain.hpp"
 #include "realization_file.hpp"
 #include "reference_engine/errors.hpp"
 #include "reference_engine/run_info.hpp"
@@ -866,6 +868,69 @@ bool remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutpu
     return true;
 }
 
+// The FDR without the band fit (docs/fdr_sum_rule.md): the first moments of both sides below
+// omega_hat = 2, 4, 8 (the sum rule: their difference is the weight a violation moves across
+// the cutoff; a claim at 4) and the FDR in time, R(t) against (C(0) - C(t)) / T_eff at lags
+// every c/g up to the records' end (a joint claim, and the first lag where they part by 3
+// errors). Into the panel and the claims; nothing when the records are too short (tiny).
+void fdr_diagnostics(Campaign& campaign, SceneData& d, FigureOutput& f, json& panel) {
+    const double r = d.needs.restitution, step = campaign.sizes().relative_step;
+    const double time_scale = d.c / d.scene.gravity;
+    const auto m = response_of(campaign, d, "", false);
+    const verify::SumRule rule =
+        verify::sum_rule(d.stationary, m, response_grid(d), time_scale,
+                         static_cast<double>(d.scene.particles), step, {2.0, 4.0, 8.0});
+    json rows = json::array();
+    for (const verify::SumRuleRow& row : rule.rows)
+        rows.push_back({{"cutoff_hat", row.cutoff_hat},
+                        {"response", row.response.value / rule.value},
+                        {"response_error", row.response.total_error() / rule.value},
+                        {"fluctuation", row.fluctuation.value / rule.value},
+                        {"fluctuation_error", row.fluctuation.error / rule.value},
+                        {"difference", row.difference / rule.value},
+                        {"difference_error", row.difference_error / rule.value}});
+    panel["sum_rule"] = rows;
+    const verify::SumRuleRow& at4 = rule.rows.at(1);
+    f.claims.push_back(z_claim(11,
+                               "the FDR's first moment: int omega chi'' = int omega (omega S / 2 "
+                               "T_eff) below omega_hat = 4 [pi / 2M], " +
+                                   label_r(r),
+                               0.0, at4.difference / rule.value,
+                               at4.difference_error / rule.value));
+    try {
+        const verify::TimeDomainReduction t =
+            verify::fdr_in_time(d.scene, campaign.runs(d, "stationary"), campaign.runs(d, "plus"),
+                                campaign.runs(d, "minus"), d.stationary, time_scale, step,
+                                static_cast<std::size_t>(campaign.groups()), 1.0);
+        const verify::TimeDomainFdr& c = t.fdr;
+        panel["fdr_in_time"] = {{"lag_hat", c.lag_hat},
+                                {"response", c.response},
+                                {"response_error", c.response_error},
+                                {"fluctuation", c.fluctuation},
+                                {"fluctuation_error", c.fluctuation_error}};
+        std::vector<std::size_t> lags(c.difference.size());
+        for (std::size_t i = 0; i < lags.size(); ++i) lags[i] = i;
+        const auto joint =
+            verify::joint_time_test(c, lags, std::vector<double>(c.difference.size(), 0.0));
+        if (!joint) return;
+        Claim claim = joint_claim(
+            11, "the FDR in time: R(t) = (C(0) - C(t)) / T_eff at every lag, " + label_r(r),
+            *joint);
+        const auto parting = verify::parting_lag(c, 3.0);
+        char text[80];
+        if (parting)
+            std::snprintf(text, sizeof text, "; the two part by 3 errors from t = %.1f c/g",
+                          c.lag_hat[*parting]);
+        else
+            std::snprintf(text, sizeof text, "; within 3 errors up to t = %.1f c/g",
+                          c.lag_hat.back());
+        claim.criterion += text;
+        f.claims.push_back(claim);
+    } catch (const std::invalid_argument&) {
+        panel["fdr_in_time"] = "records too short";
+    }
+}
+
 // Fig. 11's result for one restitution (what the figure and the report take from its scene) and
 // what it was reduced from; written to fig11_result_path only if `complete` (an interim report
 // may leave out the remainder test).
@@ -915,6 +980,7 @@ Fig11Result fig11_result(Campaign& campaign, SceneData& d) {
     if (r <= 0.996)
         f.claims.push_back({11, "T_eff > 3 T for r <= 0.996, " + label_r(r), "> 3", ratio,
                             ratio_error, ratio > 3.0, "T_eff / T above 3"});
+    fdr_diagnostics(campaign, d, f, p.panel);
     json claims = json::array();
     for (const Claim& c : f.claims) claims.push_back(to_json(c));
     const json counts = fig11_counts_json(campaign.options().scale, d.needs.name);
