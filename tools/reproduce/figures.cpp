@@ -731,6 +731,8 @@ struct FdrPanel {
     std::optional<analysis::FdrScale> scale;
     std::vector<analysis::FdrScale> per_sign; // +dg, -dg
     std::optional<analysis::JointTest> joint; // the matched comparison's bins, jointly
+    verify::BinRatio ratio; // kappa(omega) = prediction / chi'' per bin (matched comparison)
+    std::size_t stride = 1; // the band statistic's, between nearly independent bins
 };
 
 // "; per sign: +dg a +- e, -dg b +- e" for a claim's criterion.
@@ -766,8 +768,16 @@ FdrPanel fdr_panel(Campaign& campaign, SceneData& d, const std::string& title, d
                  t.matched_band,
                  t.scale,
                  t.per_sign,
-                 t.joint};
+                 t.joint,
+                 t.ratio,
+                 stride};
     if (!t.matched) return out;
+    std::vector<double> omega_hat;
+    for (const double w : t.ratio.angular_frequency) omega_hat.push_back(w * time_scale);
+    out.panel["ratio"] = {{"omega_hat", omega_hat},
+                          {"kappa", t.ratio.value},
+                          {"kappa_error", t.ratio.error},
+                          {"z", t.ratio.z}};
     if (out.joint)
         out.panel["joint_test"] = {{"t_square", out.joint->t_square},
                                    {"points", out.joint->points},
@@ -931,6 +941,34 @@ void fdr_diagnostics(Campaign& campaign, SceneData& d, FigureOutput& f, json& pa
     }
 }
 
+// Where kappa(omega) = prediction / chi'' departs from 1 over omega_hat in [0.5, 8]
+// (ratio_departures: every stride-th bin, Bonferroni at 1e-3 in all): the bins that depart, each
+// marked below or above 1.
+Claim ratio_claim(Campaign& campaign, const SceneData& d, const FdrPanel& p) {
+    const double time_scale = d.c / d.scene.gravity;
+    const verify::RatioDepartures r = verify::ratio_departures(
+        p.ratio, 0.5 / time_scale, 8.0 / time_scale, p.stride, agree_p, campaign.groups() - 1);
+    std::string where;
+    for (const std::size_t j : r.departed) {
+        char text[48];
+        std::snprintf(text, sizeof text, "%s%.2f (%s)", where.empty() ? "" : ", ",
+                      p.ratio.angular_frequency[j] * time_scale,
+                      p.ratio.value[j] < 1.0 ? "below 1" : "above 1");
+        where += text;
+    }
+    char criterion[96];
+    std::snprintf(criterion, sizeof criterion, "%zu of %zu bins beyond |z| = %.2f%s",
+                  r.departed.size(), r.tested.size(), r.threshold, where.empty() ? "" : ": ");
+    return {11,
+            "kappa(omega) = prediction / chi'' = 1 at every bin (omega_hat in [0.5, 8]), " +
+                label_r(d.needs.restitution),
+            "1",
+            static_cast<double>(r.departed.size()),
+            0.0,
+            r.departed.empty(),
+            criterion + where};
+}
+
 // Fig. 11's result for one restitution (what the figure and the report take from its scene) and
 // what it was reduced from; written to fig11_result_path only if `complete` (an interim report
 // may leave out the remainder test).
@@ -981,6 +1019,7 @@ Fig11Result fig11_result(Campaign& campaign, SceneData& d) {
         f.claims.push_back({11, "T_eff > 3 T for r <= 0.996, " + label_r(r), "> 3", ratio,
                             ratio_error, ratio > 3.0, "T_eff / T above 3"});
     fdr_diagnostics(campaign, d, f, p.panel);
+    if (p.matched) f.claims.push_back(ratio_claim(campaign, d, p));
     json claims = json::array();
     for (const Claim& c : f.claims) claims.push_back(to_json(c));
     const json counts = fig11_counts_json(campaign.options().scale, d.needs.name);

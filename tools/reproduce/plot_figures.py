@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""Draws figN.png from each figN.json that reproduce wrote (panels of series, see figures.cpp).
+"""Draws figN.png from each figN.json that reproduce wrote (panels of series, see figures.cpp),
+and fig11_ratio.png: kappa(omega_hat) = prediction / chi'' per restitution, from the "ratio" of
+each Fig. 11 panel.
 
 Usage: plot_figures.py FIGURES_DIR
 """
@@ -64,10 +66,44 @@ def draw(path):
     plt.close(fig)
 
 
+def draw_ratio(path):
+    """fig11_ratio.png beside fig11.json: one panel per restitution that has a ratio."""
+    figure = json.loads(path.read_text())
+    panels = [p for p in figure["panels"] if isinstance(p.get("ratio"), dict)]
+    if not panels:
+        return
+    columns = min(len(panels), 3)
+    rows = (len(panels) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 3.4 * rows + 0.4),
+                             squeeze=False, sharey=True)
+    for ax, p in zip(axes.flat, panels):
+        r = p["ratio"]
+        keep = [i for i, w in enumerate(r["omega_hat"]) if w <= 8.0 and r["kappa"][i] is not None]
+        ax.errorbar([r["omega_hat"][i] for i in keep], [r["kappa"][i] for i in keep],
+                    yerr=[r["kappa_error"][i] for i in keep], fmt="o", ms=3, capsize=1.5, lw=0.8)
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_ylim(0.0, 3.0)
+        ax.set_xlabel("omega_hat")
+        ax.set_ylabel("prediction / chi''")
+        ax.set_title(p["title"], fontsize=10)
+    for ax in list(axes.flat)[len(panels):]:
+        ax.axis("off")
+    title = "Fig. 11: kappa(omega) = FDR prediction through the window / chi''"
+    if figure.get("scale", "") != "paper":
+        title += f"  [{figure.get('scale', '').upper()} scale]"
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path.with_name("fig11_ratio.png"), dpi=110)
+    plt.close(fig)
+
+
 def main():
     folder = pathlib.Path(sys.argv[1])
     for path in sorted(folder.glob("fig*.json")):
         draw(path)
+    if (folder / "fig11.json").exists():
+        draw_ratio(folder / "fig11.json")
 
 
 if __name__ == "__main__":
