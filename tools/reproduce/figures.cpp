@@ -240,17 +240,6 @@ std::array<double, 4> line_fit(const std::vector<double>& x, const std::vector<d
             std::sqrt(s / det)};
 }
 
-std::vector<std::vector<double>> sample_series(const std::vector<Realization>& runs,
-                                               double SystemSample::*field, double scale = 1.0) {
-    std::vector<std::vector<double>> out;
-    for (const Realization& r : runs) {
-        std::vector<double> v;
-        for (const SystemSample& s : r.samples) v.push_back(s.*field * scale);
-        out.push_back(std::move(v));
-    }
-    return out;
-}
-
 // The response grid: the spectrum's bins from its first reliable one up to omega_hat = 8.
 analysis::FrequencyGrid response_grid(const SceneData& d) {
     return verify::response_grid(d.stationary.spectrum, d.c / d.scene.gravity);
@@ -474,7 +463,8 @@ FigureOutput figure5(Campaign& campaign) {
     for (double r : fdr_restitutions()) {
         SceneData& d = campaign.scene(r, 1e-3);
         const auto velocities = verify::concatenate_groups(
-            sample_series(campaign.runs(d, "stationary"), &SystemSample::Vz), campaign.groups());
+            verify::sample_series(campaign.runs(d, "stationary"), &SystemSample::Vz),
+            campaign.groups());
         const auto p = analysis::scaled_velocity_distribution(velocities);
         std::vector<double> centre;
         for (std::size_t b = 0; b < p.bin_low.size(); ++b)
@@ -573,8 +563,9 @@ FigureOutput figure7(Campaign& campaign) {
         options.sample_interval = d.scene.sample_interval;
         options.segment_length = campaign.sizes().segment_samples;
         const auto kinetic = analysis::estimate_power_spectrum(
-            verify::concatenate_groups(sample_series(campaign.runs(d, "stationary"),
-                                                     &SystemSample::K, 1.0 / d.scene.gravity),
+            verify::concatenate_groups(verify::sample_series(campaign.runs(d, "stationary"),
+                                                             &SystemSample::K,
+                                                             1.0 / d.scene.gravity),
                                        campaign.groups()),
             options);
         const ScaledSpectrum z = scaled_spectrum(d, 8.0);
@@ -711,8 +702,8 @@ std::optional<WindowedPredictions> windowed_predictions(Campaign& campaign, Scen
         static_cast<double>(campaign.runs(d, prefix + "plus").front().samples.size()) * dt;
     try {
         return verify::windowed_predictions(
-            sample_series(campaign.runs(d, "stationary"), &SystemSample::Z), d.stationary, dt, step,
-            window, record, grid);
+            verify::sample_series(campaign.runs(d, "stationary"), &SystemSample::Z), d.stationary,
+            dt, step, window, record, grid);
     } catch (const std::invalid_argument&) {
         throw ConfigError(d.scene.source + ": the FDR prediction needs >= 2 groups of records");
     }

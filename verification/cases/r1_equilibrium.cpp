@@ -87,16 +87,6 @@ Records run(const Design& d, double c_over_g, const CaseOptions& options) {
     return records;
 }
 
-std::vector<std::vector<double>> heights_of(const std::vector<Realization>& runs) {
-    std::vector<std::vector<double>> out;
-    for (const Realization& r : runs) {
-        std::vector<double> z;
-        for (const SystemSample& s : r.samples) z.push_back(s.Z);
-        out.push_back(std::move(z));
-    }
-    return out;
-}
-
 // chi'' (with errors `rhs_error`) against `lhs` divided by `temperature` [T0], scored.
 analysis::FdrComparison compared(const analysis::FdrComparison& fdr, const WindowedPrediction& lhs,
                                  const analysis::FrequencyResponse& rhs,
@@ -162,8 +152,9 @@ Measured measure(const Design& d, const Records& records, double c_over_g) {
     StationaryMeasurement at_t0 = m.stationary;
     at_t0.effective_temperature.assign(at_t0.effective_temperature.size(), 1.0);
     const double step_record = static_cast<double>(records.plus.front().samples.size()) * dt;
-    const auto predictions = windowed_predictions(heights_of(records.stationary), at_t0, dt,
-                                                  d.relative_step, m.window, step_record, m.grid);
+    const auto predictions =
+        windowed_predictions(sample_series(records.stationary, &SystemSample::Z), at_t0, dt,
+                             d.relative_step, m.window, step_record, m.grid);
     if (!predictions) throw std::logic_error("r1_equilibrium: stationary records too short");
     m.predictions = *predictions;
     m.fdr = analysis::compare_fdr(m.stationary.spectrum, at_t0.effective_temperature,

@@ -81,16 +81,6 @@ Fit half_difference(const Fit& plus, const Fit& minus) {
     return with_jackknife(0.5 * (plus.value - minus.value), std::move(replicates));
 }
 
-std::vector<std::vector<double>> heights_of(const std::vector<Realization>& runs) {
-    std::vector<std::vector<double>> out;
-    for (const Realization& r : runs) {
-        std::vector<double> z;
-        for (const SystemSample& s : r.samples) z.push_back(s.Z);
-        out.push_back(std::move(z));
-    }
-    return out;
-}
-
 struct StepFits {
     Fit plus, minus, mean, half;
     double events = 0.0;
@@ -166,7 +156,7 @@ void response_linearity(const CaseOptions& options, CaseResult& result) {
     result.events += stationary.events;
     // The spectrum's bins up to omega_hat = 6, where chi'' is resolved at these ensemble sizes.
     const analysis::FrequencyGrid grid = response_grid(stationary.spectrum, c_over_g, 6.0);
-    const auto heights = heights_of(records);
+    const auto heights = sample_series(records, &SystemSample::Z);
 
     Table table{"response_linearity",
                 {"dg_over_g", "kappa_plus", "kappa_plus_error", "kappa_minus", "kappa_minus_error",

@@ -122,4 +122,15 @@ std::vector<Realization> run_ensemble(const EnsemblePlan& plan,
     return results;
 }
 
+std::vector<std::vector<double>> sample_series(const std::vector<Realization>& runs,
+                                               double SystemSample::*field, double scale) {
+    std::vector<std::vector<double>> out;
+    for (const Realization& r : runs) {
+        std::vector<double> v;
+        for (const SystemSample& s : r.samples) v.push_back(s.*field * scale);
+        out.push_back(std::move(v));
+    }
+    return out;
+}
+
 } // namespace gfdr::verify

@@ -40,6 +40,10 @@ struct EnsemblePlan {
     bool record_samples = true;
 };
 
+// One field of every sample of each realization (times `scale`), realization by realization.
+std::vector<std::vector<double>> sample_series(const std::vector<Realization>& runs,
+                                               double SystemSample::*field, double scale = 1.0);
+
 // Runs the base scene from its random initial state for `time` and returns the final raw
 // state (the stationary state the realizations branch from).
 EngineState equilibrate(const Scene& scene, double time);

@@ -238,20 +238,6 @@ RatioDepartures ratio_departures(const BinRatio& ratio, double low, double high,
     return out;
 }
 
-namespace {
-
-std::vector<std::vector<double>> heights_of(const std::vector<Realization>& runs) {
-    std::vector<std::vector<double>> out;
-    for (const Realization& r : runs) {
-        std::vector<double> z;
-        for (const SystemSample& s : r.samples) z.push_back(s.Z);
-        out.push_back(std::move(z));
-    }
-    return out;
-}
-
-} // namespace
-
 FdrReduction reduce_fdr(const Scene& scene, const std::vector<Realization>& stationary,
                         const std::vector<Realization>& plus, const std::vector<Realization>& minus,
                         const FdrReductionOptions& o) {
@@ -263,9 +249,9 @@ FdrReduction reduce_fdr(const Scene& scene, const std::vector<Realization>& stat
                                    out.grid, out.stationary.height_groups, o.groups);
     if (o.bound_remainder) bound_step_remainder(out.response, o.relative_step);
     const double record = static_cast<double>(plus.front().samples.size()) * scene.sample_interval;
-    out.predictions =
-        windowed_predictions(heights_of(stationary), out.stationary, scene.sample_interval,
-                             o.relative_step, o.integration_time, record, out.grid);
+    out.predictions = windowed_predictions(sample_series(stationary, &SystemSample::Z),
+                                           out.stationary, scene.sample_interval, o.relative_step,
+                                           o.integration_time, record, out.grid);
     const std::size_t stride =
         fdr_band_stride(out.grid, out.stationary.spectrum, o.integration_time);
     out.temperature =
