@@ -261,7 +261,12 @@ cp "$work/full/figures/fig11.json" "$work/carried/figures/"
 edit_json "$work/carried/figures/fig11.json" 'd["panels"][-1]["series"][0]["y"][0]=777.5
 [c.update(ours=12345.25) for c in d["claims"] if c["claim"].endswith(", r = 0.992")]'
 "$reproduce" "${args[@]}" --report-only --keep-earlier --out "$work/carried"
-! grep -q "777.5" "$work/carried/figures/fig11.json" && grep -q "12345.25" "$work/carried/figures/claims.json" ||
+# (Read as numbers: a digit string could stand inside another number of the figure.)
+/usr/bin/python3 -c 'import json,sys
+d = json.load(open(sys.argv[1])); claims = json.load(open(sys.argv[2]))
+sys.exit(0 if d["panels"][-1]["series"][0]["y"][0] != 777.5
+         and any(c["ours"] == 12345.25 for c in claims) else 1)' \
+  "$work/carried/figures/fig11.json" "$work/carried/figures/claims.json" ||
   { echo "--keep-earlier: a reduced restitution was carried, or a carried one was not" >&2; exit 1; }
 # An earlier figure that lacks a restitution leaves it pending, and a restitution it took from a
 # kept result is named with that result's build.
