@@ -124,12 +124,17 @@ TEST(Oracle, ComparisonHasPower) {
                  std::fabs(a[0].time - b[0].time) < 1e-9);
 }
 
-// Statistics over a long run agree between the fast engine and the oracle (different
-// trajectories: chaos; same physics): Welch's t of mean K and Z below 5, a false-failure rate of
-// 2.6e-5 for independent blocks (long_run_statistics.hpp; calibrated over 200 seeds).
+// Statistics over a long run agree between the fast engine and the oracle, each from its own
+// initial state (another seed: independent trajectories, the same physics): Welch's t of mean
+// K and Z below 5, a false-failure rate of 2.6e-5 for independent blocks (long_run_statistics.hpp;
+// long_run_calibration_test measures the spread over 200 seeds). From one initial state the two
+// engines would stay on nearly the same trajectory: over 200 seeds their t spread with sd
+// 0.05-0.09, a comparison that could hardly fail.
 TEST(Oracle, SameLongRunStatistics) {
     const Scene scene = test::scene_from(test::inelastic_column);
-    const auto [k, z] = test::long_run_scores(scene, false, scene, true);
+    Scene other = scene;
+    other.seed += 1000;
+    const auto [k, z] = test::long_run_scores(scene, false, other, true);
     EXPECT_LT(std::fabs(k.t), test::long_run_threshold) << "K: Welch t " << k.t;
     EXPECT_LT(std::fabs(z.t), test::long_run_threshold) << "Z: Welch t " << z.t;
     EXPECT_GT(k.dof, 30.0);

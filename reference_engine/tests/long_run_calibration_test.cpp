@@ -1,7 +1,7 @@
 // The false-failure rate of Oracle.SameLongRunStatistics, measured: the fast engine against the
-// oracle over 200 seeds of the same column. Welch's t of K and of Z must spread as Student's t
-// (mean 0, sd ~1.03 at ~38 dof) if the blocks are independent and the engines agree; none may
-// pass the unit test's threshold. Label calibration (~10 min on one core).
+// oracle (each from its own initial state) over 200 seeds of the same column. Welch's t of K and of
+// Z must spread as Student's t (mean 0, sd ~1.03 at ~38 dof) if the blocks are independent and the
+// engines agree; none may pass the unit test's threshold. Label calibration (~18 min on one core).
 #include "long_run_statistics.hpp"
 #include "test_scenes.hpp"
 
@@ -21,7 +21,9 @@ TEST(LongRunCalibration, WelchTOfTheOracleComparisonSpreadsAsStudentT) {
     for (int seed = 1; seed <= seeds; ++seed) {
         Scene scene = test::scene_from(test::inelastic_column);
         scene.seed = static_cast<std::uint64_t>(1000 + seed);
-        const auto [k, z] = test::long_run_scores(scene, false, scene, true);
+        Scene other = scene; // the oracle from its own initial state, as the unit test runs it
+        other.seed += 1000000;
+        const auto [k, z] = test::long_run_scores(scene, false, other, true);
         t_k.push_back(k.t);
         t_z.push_back(z.t);
         dof += (k.dof + z.dof) / (2 * seeds);
