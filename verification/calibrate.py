@@ -482,7 +482,9 @@ def summarize_check(name, entries):
         "failures": failures, "failure_rate": failures / n, "failure_ci95": [lo, hi],
         "pull_n": stats["n"], "pull_mean": stats["mean"], "pull_mean_se": stats["mean_se"],
         "pull_sd": stats["sd"], "pull_sd_se": stats["sd_se"], "pull_sd_expected": sd_expected,
-        "nonfinite": n - len(pulls),
+        # An exact check (a yes/no comparison: error 0 on every seed) has no pulls to miss.
+        "exact": all(row["error"] == 0 for _, _, row in entries),
+        "nonfinite": 0 if all(row["error"] == 0 for _, _, row in entries) else n - len(pulls),
         "systematic": any(v > 0 for v in systematic),
         "systematic_over_error": (sorted(systematic)[len(systematic) // 2] if systematic
                                   else None),

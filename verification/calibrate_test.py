@@ -291,6 +291,27 @@ sys.exit(0 if passed else 1)
 '''
 
 
+class ExactChecks(unittest.TestCase):
+    def test_an_exact_check_has_no_pulls_and_no_nonfinite_flag(self):
+        # A watchdog-style check: measured 1 or 0 against 1, error 0, z -inf when it fires.
+        entries = []
+        for seed, (measured, z) in enumerate([(0.0, -math.inf), (0.0, -math.inf), (0.0, -math.inf)]):
+            row = {"measured": measured, "error": 0.0, "expected": 1.0, "systematic": 0.0,
+                   "z": z, "threshold": 0.5, "power": 1.0, "passed": 1.0}
+            entries.append((seed, {"power": True, "note": ""}, row))
+        result = calibrate.summarize_check("POWER watchdog", entries)
+        self.assertTrue(result["exact"])
+        self.assertEqual(result["nonfinite"], 0)
+        self.assertFalse(any("non-finite" in f for f in result["flags"]))
+        # An ordinary check whose error is NaN at one seed is still flagged.
+        entries[0][2].update(error=math.nan, power=0.0)
+        for e in entries:
+            e[1]["power"] = False
+        entries[1][2]["error"] = 1.0
+        entries[2][2]["error"] = 1.0
+        self.assertEqual(calibrate.summarize_check("q", entries)["nonfinite"], 1)
+
+
 class Runner(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
