@@ -124,12 +124,12 @@ TEST(Oracle, ComparisonHasPower) {
                  std::fabs(a[0].time - b[0].time) < 1e-9);
 }
 
-// Statistics over a long run agree between the fast engine and the oracle, each from its own
-// initial state (another seed: independent trajectories, the same physics): Welch's t of mean
-// K and Z below 5, a false-failure rate of 2.6e-5 for independent blocks (long_run_statistics.hpp;
-// long_run_calibration_test measures the spread over 200 seeds). From one initial state the two
-// engines would stay on nearly the same trajectory: over 200 seeds their t spread with sd
-// 0.05-0.09, a comparison that could hardly fail.
+// Statistics over long runs agree between the fast engine and the oracle, each from its own
+// initial states (10 independent runs each: other trajectories, the same physics): Welch's t of
+// mean K and Z below 5, a false-failure rate of 1.9e-4 (long_run_statistics.hpp;
+// long_run_calibration_test measures the spread over 200 seeds). From one shared initial state
+// the two engines stayed on nearly one trajectory (t with sd 0.05-0.09 over 200 seeds); with
+// blocks of one run as errors the spread was 3-5 times the stated one.
 TEST(Oracle, SameLongRunStatistics) {
     const Scene scene = test::scene_from(test::inelastic_column);
     Scene other = scene;
@@ -137,16 +137,16 @@ TEST(Oracle, SameLongRunStatistics) {
     const auto [k, z] = test::long_run_scores(scene, false, other, true);
     EXPECT_LT(std::fabs(k.t), test::long_run_threshold) << "K: Welch t " << k.t;
     EXPECT_LT(std::fabs(z.t), test::long_run_threshold) << "Z: Welch t " << z.t;
-    EXPECT_GT(k.dof, 30.0);
+    EXPECT_GT(k.dof, 9.0);
 }
 
-// Power: a column at restitution 0.75 instead of 0.8 (the same engine) is resolved far beyond
+// Power: a wall 30% too cold (the same engine, its own seeds) is resolved far beyond
 // the threshold plus 3, in K and in Z.
 TEST(Oracle, LongRunStatisticsHavePower) {
     const Scene scene = test::scene_from(test::inelastic_column);
     Scene wrong = scene;
-    wrong.restitution = 0.75;
-    wrong.seed += 1;
+    wrong.wall_temperature = 0.7;
+    wrong.seed += 1000;
     const auto [k, z] = test::long_run_scores(scene, false, wrong, false);
     EXPECT_GT(std::fabs(k.t), test::long_run_threshold + 3) << "K: Welch t " << k.t;
     EXPECT_GT(std::fabs(z.t), test::long_run_threshold + 3) << "Z: Welch t " << z.t;

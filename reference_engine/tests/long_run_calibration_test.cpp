@@ -1,6 +1,6 @@
 // The false-failure rate of Oracle.SameLongRunStatistics, measured: the fast engine against the
 // oracle (each from its own initial state) over 200 seeds of the same column. Welch's t of K and of
-// Z must spread as Student's t (mean 0, sd ~1.03 at ~38 dof) if the blocks are independent and the
+// Z must spread as Student's t (mean 0, sd ~1.06 at ~18 dof) if the runs are independent and the
 // engines agree; none may pass the unit test's threshold. Label calibration (~18 min on one core).
 #include "long_run_statistics.hpp"
 #include "test_scenes.hpp"
@@ -20,9 +20,9 @@ TEST(LongRunCalibration, WelchTOfTheOracleComparisonSpreadsAsStudentT) {
     double dof = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
         Scene scene = test::scene_from(test::inelastic_column);
-        scene.seed = static_cast<std::uint64_t>(1000 + seed);
-        Scene other = scene; // the oracle from its own initial state, as the unit test runs it
-        other.seed += 1000000;
+        scene.seed = static_cast<std::uint64_t>(1000 + 10 * seed);
+        Scene other = scene;   // the oracle from its own initial state, as the unit test runs it
+        other.seed += 1000000; // (each side takes 10 consecutive seeds)
         const auto [k, z] = test::long_run_scores(scene, false, other, true);
         t_k.push_back(k.t);
         t_z.push_back(z.t);

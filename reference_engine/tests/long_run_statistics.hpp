@@ -1,5 +1,5 @@
 // Long-run statistics of a column from two engines (different trajectories, same physics):
-// the mean K and Z over blocks after a transient, and Welch's t of their difference.
+// the mean K and Z of independent runs after a transient, and Welch's t of their difference.
 #pragma once
 
 #include "reference_engine/engine.hpp"
@@ -10,22 +10,27 @@
 
 namespace gfdr::test {
 
-struct BlockMeans {
-    std::vector<double> k, z;
+struct RunMeans {
+    std::vector<double> k, z; // one per run
 };
 
-// 20 blocks of 50 time units after t = 50 (the column's transient), K and Z sampled each unit.
-inline BlockMeans long_run_block_means(const Scene& scene, bool oracle) {
-    Engine engine(scene, EngineOptions{oracle});
-    engine.advance_to(50.0);
-    BlockMeans out;
-    for (int block = 0; block < 20; ++block) {
+// The mean K and Z of `runs` independent runs of the scene (seeds seed, seed + 1, ...): each
+// leaves the column's transient (50 time units), then samples every unit for 150. Blocks of one
+// long run would not do: the strongly inelastic column keeps memory far longer than a block
+// (over 200 seeds such block errors understated the spread of Welch's t five times).
+inline RunMeans long_run_means(const Scene& scene, bool oracle, int runs = 10) {
+    RunMeans out;
+    for (int r = 0; r < runs; ++r) {
+        Scene run = scene;
+        run.seed = scene.seed + static_cast<std::uint64_t>(r);
+        Engine engine(run, EngineOptions{oracle});
+        engine.advance_to(50.0);
         double k = 0, z = 0;
-        for (int s = 0; s < 50; ++s) {
+        for (int s = 0; s < 150; ++s) {
             engine.advance_to(engine.time() + 1.0);
             const SystemSample sample = engine.sample();
-            k += sample.K / 50;
-            z += sample.Z / 50;
+            k += sample.K / 150;
+            z += sample.Z / 150;
         }
         out.k.push_back(k);
         out.z.push_back(z);
@@ -56,13 +61,13 @@ inline WelchT welch_t(const std::vector<double>& a, const std::vector<double>& b
 // Welch's t of K and of Z between the two engines' runs.
 inline std::pair<WelchT, WelchT> long_run_scores(const Scene& a, bool a_oracle, const Scene& b,
                                                  bool b_oracle) {
-    const BlockMeans x = long_run_block_means(a, a_oracle), y = long_run_block_means(b, b_oracle);
+    const RunMeans x = long_run_means(a, a_oracle), y = long_run_means(b, b_oracle);
     return {welch_t(x.k, y.k), welch_t(x.z, y.z)};
 }
 
-// |t| threshold of the unit test: at Welch's ~38 degrees of freedom (two runs of 20 blocks)
-// the two-sided tail beyond 5 is 1.3e-5 per score, 2.6e-5 for the pair, if the blocks are
-// independent (measured over 200 seeds by long_run_calibration_test, label calibration).
+// |t| threshold of the unit test: at Welch's ~18 degrees of freedom (two sets of 10 runs) the
+// two-sided tail beyond 5 is 9.3e-5 per score, 1.9e-4 for the pair (the spread over seeds is
+// measured by long_run_calibration_test, label calibration).
 constexpr double long_run_threshold = 5.0;
 
 } // namespace gfdr::test
