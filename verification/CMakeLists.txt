@@ -1,14 +1,8 @@
-add_executable(verify
-  verify.cpp
-  cases.cpp
-  hard_disk_eos.cpp
-  cases/boltzmann_profile.cpp
-  cases/equipartition_r1.cpp
-  cases/steady_state_balance.cpp
-  cases/stability.cpp
-  cases/response_linearity.cpp
-  cases/r1_equilibrium.cpp
-  cases/scaling_collapse_g.cpp)
+# A case is a file in cases/ (its CaseInfo registered in cases.cpp); tests beside them end in
+# _test.cpp.
+file(GLOB case_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.cpp)
+list(FILTER case_sources EXCLUDE REGEX "_test\\.cpp$")
+add_executable(verify verify.cpp cases.cpp hard_disk_eos.cpp ${case_sources})
 target_include_directories(verify PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(verify PRIVATE gfdr_measure CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

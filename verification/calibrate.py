@@ -28,7 +28,7 @@ import time
 SEED_STRIDE = 100
 # Seconds per seed at --threads 1, quick scale, when DIR holds no measurement of the case yet:
 # boltzmann_profile and equipartition_r1 measured on an idle 2-core machine (11 s, 13-20 s),
-# the others guessed from the README's 2-core times. Measured times replace them.
+# the others guessed from the 2-core times of verification/README.md. Measured times replace them.
 ESTIMATED_SECONDS = {
     "boltzmann_profile": 11.0,
     "equipartition_r1": 20.0,
@@ -38,7 +38,7 @@ ESTIMATED_SECONDS = {
     "stability": 60.0,
 }
 DEFAULT_ESTIMATE = 120.0
-CASE_FALSE_FAILURE_RATE = 1e-3  # the README's promise per case (cases.hpp)
+CASE_FALSE_FAILURE_RATE = 1e-3  # the design rate per case (cases.hpp)
 FLAG_P = 0.01  # one-sided binomial p below which a check fails more often than designed
 FLAG_SIGMAS = 3.0  # pull mean / sd flagged this many standard errors away from expectation
 

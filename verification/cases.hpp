@@ -33,11 +33,4 @@ const std::vector<CaseInfo>& all_cases();
 // at fixed seeds fail by chance with probability < 1%.
 inline constexpr double case_false_failure_rate = 1e-3;
 
-CaseResult boltzmann_profile(const CaseOptions& options);
-CaseResult equipartition_r1(const CaseOptions& options);
-CaseResult steady_state_balance(const CaseOptions& options);
-CaseResult stability(const CaseOptions& options);
-CaseResult r1_equilibrium(const CaseOptions& options);
-CaseResult scaling_collapse_g(const CaseOptions& options);
-
 } // namespace gfdr::verify

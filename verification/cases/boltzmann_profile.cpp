@@ -183,4 +183,11 @@ CaseResult boltzmann_profile(const CaseOptions& options) {
     return result;
 }
 
+CaseInfo boltzmann_profile_case() {
+    return {"boltzmann_profile",
+            "r = 1: barometric n(z) where dilute, hydrostatic (Henderson EOS) where dense",
+            "4x the realizations and 4x the record of quick: ~1.2e9 events, ~5 CPU minutes",
+            boltzmann_profile};
+}
+
 } // namespace gfdr::verify

@@ -203,4 +203,12 @@ CaseResult equipartition_r1(const CaseOptions& options) {
     return result;
 }
 
+CaseInfo equipartition_r1_case() {
+    return {"equipartition_r1",
+            "r = 1: K = k_B T0, <m vx^2> = <m vz^2> = k_B T0 at every height, M <Vz^2> = k_B T0, "
+            "Maxwellian velocities",
+            "4x the realizations and 4x the record of quick: ~5.5e8 events, ~3 CPU minutes",
+            equipartition_r1};
+}
+
 } // namespace gfdr::verify

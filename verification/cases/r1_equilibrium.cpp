@@ -437,4 +437,13 @@ CaseResult r1_equilibrium(const CaseOptions& options) {
     return result;
 }
 
+CaseInfo r1_equilibrium_case() {
+    return {
+        "r1_equilibrium",
+        "r = 1: the equilibrium FDR omega S / 2 k_B T0 = chi'' over the measured band, T_eff = T0",
+        "N = 5000, L = 100, g = 1e-2: 400 stationary + 2 x 400 step realizations, ~1.2e11 events, "
+        "~9 CPU hours at 4e6 events/s",
+        r1_equilibrium};
+}
+
 } // namespace gfdr::verify

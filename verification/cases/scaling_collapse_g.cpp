@@ -373,4 +373,12 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
     return result;
 }
 
+CaseInfo scaling_collapse_g_case() {
+    return {"scaling_collapse_g",
+            "fixed N_z, r: scaled spectra for three g collapse; Z = K/(m g) + const",
+            "160 realizations x 8 segments and 800 step realizations per sign and g: ~2e10 events, "
+            "~1.5 CPU hours",
+            scaling_collapse_g};
+}
+
 } // namespace gfdr::verify

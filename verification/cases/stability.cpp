@@ -109,4 +109,15 @@ CaseResult stability(const CaseOptions& options) {
     return result;
 }
 
+CaseInfo stability_case() {
+    return {
+        "stability",
+        "collapse caught by the watchdog without TC; with it K moves by ~1% over a decade of t_c; "
+        "at "
+        "r = 1 the +-0.1 step average matches the FDR, one sign of a 0.3 step does not",
+        "4x the TC realizations, 1200 step realizations per sign at dg/g = 0.01, 0.1, 0.3: ~3e9 "
+        "events, ~15 CPU minutes",
+        stability};
+}
+
 } // namespace gfdr::verify

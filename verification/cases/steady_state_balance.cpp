@@ -262,4 +262,13 @@ CaseResult steady_state_balance(const CaseOptions& options) {
     return result;
 }
 
+CaseInfo steady_state_balance_case() {
+    return {
+        "steady_state_balance",
+        "the wall seen from the disks: n <m vz^2> at contact = M g / L (r = 1 and 0.99); "
+        "r = 1: contact density N m g / (L k_B T0), wall collision rate N g (m/2 pi k_B T0)^1/2",
+        "4x the realizations and 4x the record of quick: ~8e8 events, ~3 CPU minutes",
+        steady_state_balance};
+}
+
 } // namespace gfdr::verify
