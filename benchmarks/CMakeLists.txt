@@ -17,11 +17,11 @@ include(bench_queues.cmake)
 
 # Stationary starting states for bench_events (benchmarks/stationary/*.tsv, see README).
 add_executable(make_stationary make_stationary.cpp)
-target_link_libraries(make_stationary PRIVATE gfdr_engine)
+target_link_libraries(make_stationary PRIVATE gfdr_engine gfdr_program)
 
 # Speed against accuracy: verify's measurements on small columns, CPU time per error bar.
 add_executable(speed_accuracy speed_accuracy.cpp)
-target_link_libraries(speed_accuracy PRIVATE gfdr_measure nlohmann_json::nlohmann_json)
+target_link_libraries(speed_accuracy PRIVATE gfdr_measure gfdr_program nlohmann_json::nlohmann_json)
 add_test(NAME speed_accuracy_smoke
   COMMAND speed_accuracy --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/speed_accuracy_smoke.json)
 set_tests_properties(speed_accuracy_smoke PROPERTIES LABELS bench)

@@ -6,7 +6,9 @@
 // differ by less than twice their combined block error (8 blocks per half), for both, at two
 // consecutive checks. Text, not a checkpoint: positions and velocities are all that a
 // benchmark needs, and the file stays readable whatever the checkpoint format becomes.
+#include "program/program.hpp"
 #include "reference_engine/engine.hpp"
+#include "reference_engine/errors.hpp"
 #include "reference_engine/scene.hpp"
 
 #include <cmath>
@@ -41,15 +43,10 @@ HalfMean block_mean(const std::vector<double>& v, std::size_t begin, std::size_t
 
 } // namespace
 
-int main(int argc, char** argv) {
-    if (argc < 4) {
-        std::fprintf(stderr, "usage: make_stationary SCENE.toml OUT.tsv WINDOW [MAX_TIME]\n");
-        return 2;
-    }
-    const gfdr::Scene scene = gfdr::load_scene(argv[1]);
-    const std::string out = argv[2];
-    const double window = std::atof(argv[3]);
-    const double max_time = argc > 4 ? std::atof(argv[4]) : 1e7;
+// Runs the scene until stationary; returns 3 if it is not by max_time.
+int make_stationary(const std::string& scene_path, const std::string& out, double window,
+                    double max_time) {
+    const gfdr::Scene scene = gfdr::load_scene(scene_path);
     const double sample_interval = window / 400.0; // 200 samples per half window
     gfdr::Engine engine(scene);
     std::vector<double> k, z;
@@ -81,15 +78,30 @@ int main(int argc, char** argv) {
         }
     }
     std::FILE* file = std::fopen(out.c_str(), "w");
-    if (!file) {
-        std::fprintf(stderr, "cannot write %s\n", out.c_str());
-        return 2;
-    }
-    std::fprintf(file, "# stationary state of %s (seed %llu) at t = %.17g, window %g\n", argv[1],
-                 static_cast<unsigned long long>(scene.seed), engine.time(), window);
+    if (!file) throw gfdr::ConfigError(out + ": cannot write");
+    std::fprintf(file, "# stationary state of %s (seed %llu) at t = %.17g, window %g\n",
+                 scene_path.c_str(), static_cast<unsigned long long>(scene.seed), engine.time(),
+                 window);
     std::fprintf(file, "# x\tz\tvx\tvz\n");
     engine.for_each_disk([&](double x, double zz, double vx, double vz) {
         std::fprintf(file, "%.17g\t%.17g\t%.17g\t%.17g\n", x, zz, vx, vz);
     });
     return std::fclose(file) == 0 ? 0 : 3;
+}
+
+int main(int argc, char** argv) {
+    CLI::App app{"Run a scene until stationary and write its disks for bench_events"};
+    std::string scene_path, out;
+    double window = 0.0, max_time = 1e7;
+    app.add_option("scene", scene_path, "scene file (TOML)")->required();
+    app.add_option("out", out, "output .tsv")->required();
+    app.add_option("window", window, "stationarity window [time]")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    app.add_option("max_time", max_time, "give up at this time (default 1e7)")
+        ->check(CLI::PositiveNumber);
+    gfdr::program::add_version_flag(app);
+    if (const auto code = gfdr::program::parse(app, argc, argv, "make_stationary")) return *code;
+    return gfdr::program::run("make_stationary",
+                              [&] { return make_stationary(scene_path, out, window, max_time); });
 }

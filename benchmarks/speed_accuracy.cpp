@@ -11,6 +11,7 @@
 #include "analysis/fdr.hpp"
 #include "measure/column_scenes.hpp"
 #include "measure/fdr_measurement.hpp"
+#include "program/program.hpp"
 #include "reference_engine/atomic_file.hpp"
 #include "reference_engine/errors.hpp"
 #include "reference_engine/run_info.hpp"
@@ -231,37 +232,28 @@ nlohmann::json sweep(const char* name, double restitution, bool smoke) {
 } // namespace
 
 int main(int argc, char** argv) {
+    CLI::App app{"Speed against accuracy: CPU time per error bar of verify's measurements"};
     bool smoke = false;
     std::string out_path = "speed_accuracy.json";
-    for (int k = 1; k < argc; ++k) {
-        const std::string arg = argv[k];
-        if (arg == "--smoke")
-            smoke = true;
-        else if (arg == "--out" && k + 1 < argc)
-            out_path = argv[++k];
-        else {
-            std::fprintf(stderr, "usage: speed_accuracy [--smoke] [--out FILE.json]\n");
-            return 2;
-        }
-    }
-    const double start = cpu_seconds();
-    const auto wall_start = std::chrono::steady_clock::now();
-    nlohmann::json result;
-    result["version"] = version_string();
-    result["compiler"] = compiler_string();
-    result["flags"] = compile_flags();
-    result["smoke"] = smoke;
-    result["r1_equilibrium"] = sweep("r1_equilibrium", 1.0, smoke);
-    result["r0.99"] = sweep("r0.99", 0.99, smoke);
-    result["total_cpu_seconds"] = cpu_seconds() - start;
-    result["wall_seconds"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    try {
+    app.add_flag("--smoke", smoke, "the smallest sizes (a test that it runs)");
+    app.add_option("--out", out_path, "output JSON (default speed_accuracy.json)");
+    gfdr::program::add_version_flag(app);
+    if (const auto code = gfdr::program::parse(app, argc, argv, "speed_accuracy")) return *code;
+    return gfdr::program::run("speed_accuracy", [&] {
+        const double start = cpu_seconds();
+        const auto wall_start = std::chrono::steady_clock::now();
+        nlohmann::json result;
+        result["version"] = version_string();
+        result["compiler"] = compiler_string();
+        result["flags"] = compile_flags();
+        result["smoke"] = smoke;
+        result["r1_equilibrium"] = sweep("r1_equilibrium", 1.0, smoke);
+        result["r0.99"] = sweep("r0.99", 0.99, smoke);
+        result["total_cpu_seconds"] = cpu_seconds() - start;
+        result["wall_seconds"] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
         gfdr::write_file_atomically(out_path, result.dump(1) + "\n");
-    } catch (const gfdr::ConfigError& error) {
-        std::fprintf(stderr, "speed_accuracy: %s\n", error.what());
-        return 2;
-    }
-    std::fprintf(stderr, "wrote %s (%.0f CPU s)\n", out_path.c_str(), cpu_seconds() - start);
-    return 0;
+        std::fprintf(stderr, "wrote %s (%.0f CPU s)\n", out_path.c_str(), cpu_seconds() - start);
+        return 0;
+    });
 }

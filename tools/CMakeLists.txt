@@ -1,11 +1,11 @@
 add_executable(simulate simulate.cpp)
-target_link_libraries(simulate PRIVATE gfdr_engine CLI11::CLI11)
+target_link_libraries(simulate PRIVATE gfdr_engine gfdr_program)
 
 add_subdirectory(lib)
 add_subdirectory(analyze)
 
 add_executable(golden-diff golden_diff.cpp)
-target_link_libraries(golden-diff PRIVATE CLI11::CLI11 GSL::gsl tomlplusplus::tomlplusplus)
+target_link_libraries(golden-diff PRIVATE gfdr_program GSL::gsl tomlplusplus::tomlplusplus)
 add_subdirectory(reproduce)
 
 add_test(NAME golden_diff_behaviour
@@ -21,9 +21,12 @@ set_tests_properties(source_format source_format_has_power PROPERTIES LABELS uni
 # Label programs, and the programs by path: the sanitizer job builds (in Debug with ASan) every
 # $<TARGET_FILE> named in a file with unit tests, and verify and reproduce are not unit-tested.
 add_test(NAME version_flag
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/version_flag_test.sh ${CMAKE_BINARY_DIR}/tools/simulate
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/version_flag_test.sh
+          ${PROJECT_SOURCE_DIR}/reference_engine/scenes/r1_small.toml ${CMAKE_BINARY_DIR}/tools/simulate
           ${CMAKE_BINARY_DIR}/verification/verify ${CMAKE_BINARY_DIR}/tools/reproduce/reproduce
-          ${PROJECT_SOURCE_DIR}/reference_engine/scenes/r1_small.toml)
+          ${CMAKE_BINARY_DIR}/tools/analyze/analyze ${CMAKE_BINARY_DIR}/tools/analyze/make_fake_runs
+          ${CMAKE_BINARY_DIR}/tools/golden-diff ${CMAKE_BINARY_DIR}/benchmarks/make_stationary
+          ${CMAKE_BINARY_DIR}/benchmarks/speed_accuracy)
 set_tests_properties(version_flag PROPERTIES LABELS programs)
 
 # The layers' include rules (docs/ARCHITECTURE.md), with a fake tree for each kind of violation.

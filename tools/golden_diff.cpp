@@ -34,7 +34,9 @@
 // them): error_blocks = R, edge_nan = true, skip = ["COLUMN", ...], and tables
 // partner = {COLUMN = "ERROR"}, kurtosis = {PREFIX = K}, rows_per_dof = {PREFIX = K}.
 // Exit: 0 same, 1 differences, 2 usage or unreadable input.
-#include <CLI/CLI.hpp>
+#include "program/program.hpp"
+#include "reference_engine/errors.hpp"
+
 #include <gsl/gsl_cdf.h>
 #include <toml++/toml.h>
 
@@ -79,7 +81,7 @@ std::vector<std::string> split_tabs(const std::string& line) {
 
 Table read_table(const fs::path& path) {
     std::ifstream in(path);
-    if (!in) throw std::runtime_error(path.string() + ": cannot read");
+    if (!in) throw gfdr::ConfigError(path.string() + ": cannot read");
     Table table;
     for (std::string line; std::getline(in, line);) {
         if (line.empty() || line[0] == '#') continue;
@@ -302,17 +304,17 @@ void compare_table(const std::string& name, const Table& fresh, const Table& gol
             chi_square_check(name, golden.columns[c], column_z[c], options, column_rate, tally);
 }
 
-// The options of OLD/compare.toml (see the header). Throws std::invalid_argument naming the
-// field and its valid range.
+// The options of OLD/compare.toml (see the header). Throws ConfigError naming the field and its
+// valid range.
 void read_compare_file(const fs::path& path, Options& options) {
     toml::table file;
     try {
         file = toml::parse_file(path.string());
     } catch (const toml::parse_error& error) {
-        throw std::invalid_argument(path.string() + ": " + std::string(error.description()));
+        throw gfdr::ConfigError(path.string() + ": " + std::string(error.description()));
     }
     auto fail = [&](const std::string& field, const std::string& range) {
-        throw std::invalid_argument(path.string() + ": " + field + ": expected " + range);
+        throw gfdr::ConfigError(path.string() + ": " + field + ": expected " + range);
     };
     auto prefix_table = [&](const char* key, double minimum,
                             std::vector<std::pair<std::string, double>>& out) {
@@ -389,6 +391,43 @@ void merge_command_line(Options& file, const Options& command_line) {
                              command_line.rows_per_dof.end());
 }
 
+[[noreturn]] void bad_option(const std::string& option, const std::string& value,
+                             const std::string& expected) {
+    throw gfdr::ConfigError("--" + option + " " + value + ": expected " + expected);
+}
+
+// Each "PREFIX=K" of --NAME, K >= 1.
+std::vector<std::pair<std::string, double>> prefix_values(const std::vector<std::string>& texts,
+                                                          const std::string& option) {
+    std::vector<std::pair<std::string, double>> out;
+    for (const auto& text : texts) {
+        const auto value = prefix_value(text, 1.0);
+        if (!value) bad_option(option, text, "PREFIX=K with K in [1, inf)");
+        out.push_back(*value);
+    }
+    return out;
+}
+
+// The per-column options given as COLUMN=ABS,REL and COLUMN=ERROR_COLUMN.
+void column_options(const std::vector<std::string>& tolerances,
+                    const std::vector<std::string>& partners, Options& options) {
+    for (const auto& t : tolerances) {
+        const auto eq = t.find('='), comma = t.find(',');
+        const double abs =
+            comma == std::string::npos ? NAN : parse(t.substr(eq + 1, comma - eq - 1));
+        const double rel = comma == std::string::npos ? NAN : parse(t.substr(comma + 1));
+        if (eq == std::string::npos || comma < eq || !(abs >= 0) || !(rel >= 0))
+            bad_option("tolerance", t, "COLUMN=ABS,REL (ABS, REL >= 0)");
+        options.tolerance_of[t.substr(0, eq)] = {abs, rel};
+    }
+    for (const auto& p : partners) {
+        const auto eq = p.find('=');
+        if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+            bad_option("partner", p, "COLUMN=ERROR_COLUMN");
+        options.partner_of[p.substr(0, eq)] = p.substr(eq + 1);
+    }
+}
+
 // Parses the command line into options; returns an exit code when there is nothing to compare.
 std::optional<int> parse_options(int argc, char** argv, Options& options, std::string& new_path,
                                  std::string& old_path) {
@@ -422,78 +461,18 @@ std::optional<int> parse_options(int argc, char** argv, Options& options, std::s
     app.add_option("--rows-per-dof", rows_per_dof,
                    "PREFIX=K: columns starting with PREFIX are correlated over about K rows "
                    "(their chi^2 test counts one degree of freedom per K rows)");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& help) {
-        return app.exit(help);
-    } catch (const CLI::ParseError& error) {
-        std::fprintf(stderr, "golden-diff: %s (see --help)\n", error.what());
-        return 2;
-    }
-    for (const auto& t : tolerances) {
-        const auto eq = t.find('='), comma = t.find(',');
-        const double abs =
-            comma == std::string::npos ? NAN : parse(t.substr(eq + 1, comma - eq - 1));
-        const double rel = comma == std::string::npos ? NAN : parse(t.substr(comma + 1));
-        if (eq == std::string::npos || comma < eq || !(abs >= 0) || !(rel >= 0)) {
-            std::fprintf(stderr,
-                         "golden-diff: --tolerance %s: expected COLUMN=ABS,REL (ABS, REL >= 0)\n",
-                         t.c_str());
-            return 2;
-        }
-        options.tolerance_of[t.substr(0, eq)] = {abs, rel};
-    }
-    for (const auto& p : partners) {
-        const auto eq = p.find('=');
-        if (eq == std::string::npos || eq == 0 || eq + 1 == p.size()) {
-            std::fprintf(stderr, "golden-diff: --partner %s: expected COLUMN=ERROR_COLUMN\n",
-                         p.c_str());
-            return 2;
-        }
-        options.partner_of[p.substr(0, eq)] = p.substr(eq + 1);
-    }
-    for (const auto& k : kurtoses) {
-        const auto value = prefix_value(k, 1.0);
-        if (!value) {
-            std::fprintf(stderr,
-                         "golden-diff: --kurtosis %s: expected PREFIX=K with K in [1, inf)\n",
-                         k.c_str());
-            return 2;
-        }
-        options.kurtosis_prefix.push_back(*value);
-    }
-    for (const auto& k : rows_per_dof) {
-        const auto value = prefix_value(k, 1.0);
-        if (!value) {
-            std::fprintf(stderr,
-                         "golden-diff: --rows-per-dof %s: expected PREFIX=K with K in [1, inf)\n",
-                         k.c_str());
-            return 2;
-        }
-        options.rows_per_dof.push_back(*value);
-    }
+    gfdr::program::add_version_flag(app);
+    if (const auto code = gfdr::program::parse(app, argc, argv, "golden-diff")) return code;
+    column_options(tolerances, partners, options);
+    options.kurtosis_prefix = prefix_values(kurtoses, "kurtosis");
+    options.rows_per_dof = prefix_values(rows_per_dof, "rows-per-dof");
     options.skipped.insert(skips.begin(), skips.end());
     return std::nullopt;
 }
 
-} // namespace
-
-int main(int argc, char** argv) {
-    Options options;
-    std::string new_path, old_path;
-    if (const auto code = parse_options(argc, argv, options, new_path, old_path)) return *code;
-    if (const fs::path file = fs::path(old_path) / "compare.toml";
-        fs::is_directory(old_path) && fs::exists(file)) {
-        try {
-            Options from_file;
-            read_compare_file(file, from_file);
-            merge_command_line(from_file, options);
-            options = from_file;
-        } catch (const std::invalid_argument& error) {
-            std::fprintf(stderr, "golden-diff: %s\n", error.what());
-            return 2;
-        }
-    }
+// The pairs of tables to compare: every .tsv of OLD against NEW's of the same name, or one pair.
+std::vector<std::pair<fs::path, fs::path>> table_pairs(const std::string& new_path,
+                                                       const std::string& old_path) {
     std::vector<std::pair<fs::path, fs::path>> pairs;
     if (fs::is_directory(old_path)) {
         for (const auto& entry : fs::directory_iterator(old_path))
@@ -503,33 +482,47 @@ int main(int argc, char** argv) {
     } else {
         pairs.push_back({new_path, old_path});
     }
-    if (pairs.empty()) {
-        std::fprintf(stderr, "golden-diff: %s: no .tsv tables to compare\n", old_path.c_str());
-        return 2;
+    if (pairs.empty()) throw gfdr::ConfigError(old_path + ": no .tsv tables to compare");
+    return pairs;
+}
+
+int compare(const std::vector<std::pair<fs::path, fs::path>>& pairs, const Options& options) {
+    std::vector<Table> fresh, golden;
+    for (const auto& [n, o] : pairs) {
+        fresh.push_back(read_table(n));
+        golden.push_back(read_table(o));
     }
-    try {
-        std::vector<Table> fresh, golden;
-        for (const auto& [n, o] : pairs) {
-            fresh.push_back(read_table(n));
-            golden.push_back(read_table(o));
+    // Half the false-failure rate for the cells, half for the columns' chi^2.
+    const auto [cells, columns] = count_statistical(golden, options);
+    const double z_max =
+        inverse_normal_tail(options.false_rate / (4.0 * std::max<std::size_t>(1, cells)));
+    const double column_rate = options.false_rate / (2.0 * std::max<std::size_t>(1, columns));
+    Tally tally;
+    for (std::size_t t = 0; t < pairs.size(); ++t)
+        compare_table(pairs[t].second.filename().string(), fresh[t], golden[t], options, z_max,
+                      column_rate, tally);
+    std::printf("golden-diff: %zu tables, %zu cells compared (%s mode), %zu differences",
+                pairs.size(), tally.compared, options.mode.c_str(), tally.differences);
+    if (options.edge_nan)
+        std::printf(", %zu NaN end-row cells skipped (--edge-nan)", tally.edge_skipped);
+    std::printf("\n");
+    return tally.differences == 0 ? 0 : 1;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Options options;
+    std::string new_path, old_path;
+    return gfdr::program::run("golden-diff", [&] {
+        if (const auto code = parse_options(argc, argv, options, new_path, old_path)) return *code;
+        if (const fs::path file = fs::path(old_path) / "compare.toml";
+            fs::is_directory(old_path) && fs::exists(file)) {
+            Options from_file;
+            read_compare_file(file, from_file);
+            merge_command_line(from_file, options);
+            options = from_file;
         }
-        // Half the false-failure rate for the cells, half for the columns' chi^2.
-        const auto [cells, columns] = count_statistical(golden, options);
-        const double z_max =
-            inverse_normal_tail(options.false_rate / (4.0 * std::max<std::size_t>(1, cells)));
-        const double column_rate = options.false_rate / (2.0 * std::max<std::size_t>(1, columns));
-        Tally tally;
-        for (std::size_t t = 0; t < pairs.size(); ++t)
-            compare_table(pairs[t].second.filename().string(), fresh[t], golden[t], options, z_max,
-                          column_rate, tally);
-        std::printf("golden-diff: %zu tables, %zu cells compared (%s mode), %zu differences",
-                    pairs.size(), tally.compared, options.mode.c_str(), tally.differences);
-        if (options.edge_nan)
-            std::printf(", %zu NaN end-row cells skipped (--edge-nan)", tally.edge_skipped);
-        std::printf("\n");
-        return tally.differences == 0 ? 0 : 1;
-    } catch (const std::exception& error) {
-        std::fprintf(stderr, "golden-diff: %s\n", error.what());
-        return 2;
-    }
+        return compare(table_pairs(new_path, old_path), options);
+    });
 }

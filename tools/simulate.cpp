@@ -4,17 +4,14 @@
 // simulate ... --checkpoint-every S: an in-progress checkpoint in DIR every S wall seconds;
 // simulate --resume DIR: continue a run killed after one (the outputs equal an uninterrupted run).
 // Exit codes: 0 ok, 2 bad usage or input, 3 internal or simulation error.
+#include "program/program.hpp"
 #include "reference_engine/atomic_file.hpp"
 #include "reference_engine/checkpoint.hpp"
 #include "reference_engine/errors.hpp"
-#include "reference_engine/run_info.hpp"
 #include "reference_engine/simulation.hpp"
-
-#include <CLI/CLI.hpp>
 
 #include <csignal>
 #include <cstdio>
-#include <exception>
 
 namespace {
 
@@ -43,18 +40,8 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_option("--out", out_dir, "output folder (default: the --resume folder)");
     app.add_flag("--quiet", quiet, "no progress on stderr");
-    app.set_version_flag("--version", gfdr::version_string(),
-                         "the version every output of this build carries");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& help) {
-        return app.exit(help);
-    } catch (const CLI::CallForVersion& version) {
-        return app.exit(version);
-    } catch (const CLI::ParseError& error) {
-        std::fprintf(stderr, "simulate: %s (see --help)\n", error.what());
-        return 2;
-    }
+    gfdr::program::add_version_flag(app);
+    if (const auto code = gfdr::program::parse(app, argc, argv, "simulate")) return *code;
     std::signal(SIGINT, request_stop);
     std::signal(SIGTERM, request_stop);
     // A stopped run names the restart that finishes it.
@@ -69,7 +56,7 @@ int main(int argc, char** argv) {
                      static_cast<int>(stop_signal), run.end_time, out_dir.c_str(), sets.c_str());
         return 128 + static_cast<int>(stop_signal);
     };
-    try {
+    return gfdr::program::run("simulate", [&] {
         if (!resume_dir.empty() && out_dir.empty()) out_dir = resume_dir;
         if (out_dir.empty()) throw gfdr::ConfigError("--out is required");
         if (int(!scene_path.empty()) + int(!restart_path.empty()) + int(!resume_dir.empty()) != 1)
@@ -117,14 +104,5 @@ int main(int argc, char** argv) {
         const gfdr::RunResult run = gfdr::run_simulation(engine, 0, quiet, control);
         gfdr::write_run_directory(out_dir, scene, run);
         return finish(run, scene);
-    } catch (const gfdr::ConfigError& error) {
-        std::fprintf(stderr, "simulate: %s\n", error.what());
-        return 2;
-    } catch (const gfdr::SimulationError& error) {
-        std::fprintf(stderr, "simulate: %s\n", error.what());
-        return 3;
-    } catch (const std::exception& error) {
-        std::fprintf(stderr, "simulate: internal error: %s\n", error.what());
-        return 3;
-    }
+    });
 }

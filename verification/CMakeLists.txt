@@ -4,8 +4,8 @@ file(GLOB case_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.cpp
 list(FILTER case_sources EXCLUDE REGEX "_test\\.cpp$")
 add_executable(verify verify.cpp cases.cpp hard_disk_eos.cpp ${case_sources})
 target_include_directories(verify PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(verify PRIVATE gfdr_measure CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(verify PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(verify PRIVATE gfdr_measure gfdr_program nlohmann_json::nlohmann_json)
+gfdr_plot_script(verify ${CMAKE_CURRENT_SOURCE_DIR}/plot_case.py)
 
 # Every case at quick scale (label verification), then its outputs against golden_data/
 # (label golden): a case is a golden folder with a compare.toml (golden-diff's options for it:

@@ -2,7 +2,7 @@
 // paper's observables (Secs. III, IV): S(ω) and Ŝ(ω̂) of δZ and of δK/mg, χ(ω) from gravity-step
 // runs via the scaling relation, the FDR with T_eff = M<V_z²>, fits of μ̂ and Ω̂, P(C), the mean
 // profiles, and the system's dimensionless numbers; TSV tables with errors, summary.json, and
-// PNG plots through /usr/bin/python3 tools/analyze/plot_analysis.py.
+// PNG plots through /usr/bin/python3 plot_analysis.py (copied beside the program by the build).
 //
 // Data flow: read and check every run (run_directory, run_set) → compute everything in memory
 // (pure gfdr_analysis functions) → write all files through StagedOutput (temporaries, then
@@ -17,12 +17,12 @@
 #include "analysis/statistics.hpp"
 #include "analysis/step_response.hpp"
 #include "analysis/velocity_distribution.hpp"
-#include "run_io/input_error.hpp"
+#include "program/program.hpp"
+#include "reference_engine/errors.hpp"
 #include "run_io/run_set.hpp"
 #include "run_io/staged_output.hpp"
 #include "run_io/tsv_table.hpp"
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -37,10 +37,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#ifndef GFDR_PLOT_SCRIPT
-#define GFDR_PLOT_SCRIPT "tools/analyze/plot_analysis.py"
-#endif
 
 namespace {
 
@@ -62,7 +58,7 @@ struct AnalyzeOptions {
     bool step_scaling = true;
     bool plots = true;
     std::string python = "/usr/bin/python3";
-    std::string plot_script = GFDR_PLOT_SCRIPT;
+    std::string plot_script = (gfdr::program::folder() / "plot_analysis.py").string();
 };
 
 // Everything analyze writes, computed before anything is written.
@@ -150,9 +146,9 @@ std::size_t step_index(const RunDirectory& run) {
     const double position = (run.scene.gravity_step->time - run.series.time.front()) / dt;
     const long long index = std::llround(position);
     if (index < 0 || index + 4 > static_cast<long long>(run.series.time.size()))
-        throw InputError(run.path.string() +
-                         ": gravity step at t = " + format(run.scene.gravity_step->time, 6) +
-                         " leaves fewer than 4 samples of the recorded series after it");
+        throw gfdr::ConfigError(run.path.string() +
+                                ": gravity step at t = " + format(run.scene.gravity_step->time, 6) +
+                                " leaves fewer than 4 samples of the recorded series after it");
     return static_cast<std::size_t>(index);
 }
 
@@ -166,14 +162,14 @@ std::string profile_table(const std::vector<RunDirectory>& runs, const std::stri
     const TsvTable& grid = longest->profile;
     for (const RunDirectory& r : runs) {
         if (r.profile.header != grid.header)
-            throw InputError(r.path.string() + "/profile.tsv: columns differ from " +
-                             longest->path.string() + "/profile.tsv");
+            throw gfdr::ConfigError(r.path.string() + "/profile.tsv: columns differ from " +
+                                    longest->path.string() + "/profile.tsv");
         const auto& z = r.profile.column("z");
         for (std::size_t i = 0; i < z.size(); ++i)
             if (std::abs(z[i] - grid.column("z")[i]) > 1e-9 * (1.0 + std::abs(z[i])))
-                throw InputError(r.path.string() + "/profile.tsv: bin centre " +
-                                 std::to_string(z[i]) + " differs from " + longest->path.string() +
-                                 "/profile.tsv");
+                throw gfdr::ConfigError(r.path.string() + "/profile.tsv: bin centre " +
+                                        std::to_string(z[i]) + " differs from " +
+                                        longest->path.string() + "/profile.tsv");
     }
     const auto unit = [](const std::string& name) -> std::string {
         if (name == "z") return "[sigma]";
@@ -254,10 +250,10 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
     const double mass = static_cast<double>(scene.particles); // M = N m, m = 1
     const double gravity = scene.gravity;
     const SpectralWindow window = parse_spectral_window(options.window);
-    if (options.segments < 1) throw InputError("--segments must be ≥ 1");
+    if (options.segments < 1) throw gfdr::ConfigError("--segments must be ≥ 1");
     if (!(options.integration_fraction > 0.0 && options.integration_fraction < 1.0))
-        throw InputError("--integration-fraction must lie in (0, 1)");
-    if (!(options.omega_hat_max > 0.0)) throw InputError("--omega-hat-max must be > 0");
+        throw gfdr::ConfigError("--integration-fraction must lie in (0, 1)");
+    if (!(options.omega_hat_max > 0.0)) throw gfdr::ConfigError("--omega-hat-max must be > 0");
 
     summary["scene"] = physical_scene(scene.json);
     json inputs = {{"stationary_runs", json::array()}, {"step_runs", json::array()}};
@@ -274,9 +270,10 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
         for (const auto& r : set.step) {
             const std::size_t k = step_index(r);
             if (k < 2)
-                throw InputError(r.path.string() + ": no stationary runs given and fewer than 2 "
-                                                   "samples before the gravity step: cannot "
-                                                   "measure K̄ (needed for c)");
+                throw gfdr::ConfigError(r.path.string() +
+                                        ": no stationary runs given and fewer than 2 "
+                                        "samples before the gravity step: cannot "
+                                        "measure K̄ (needed for c)");
             kinetic_means.push_back(mean_of(
                 std::vector<double>(r.series.kinetic_energy.begin(),
                                     r.series.kinetic_energy.begin() + static_cast<long>(k))));
@@ -333,9 +330,9 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
 
         const std::size_t segment = shortest / options.segments;
         if (segment < 16)
-            throw InputError("stationary runs have " + std::to_string(shortest) +
-                             " samples: too few for " + std::to_string(options.segments) +
-                             " segments of at least 16");
+            throw gfdr::ConfigError("stationary runs have " + std::to_string(shortest) +
+                                    " samples: too few for " + std::to_string(options.segments) +
+                                    " segments of at least 16");
         const double dt = scene.sample_interval;
         spectrum = estimate_power_spectrum(heights, {dt, segment, window, true});
         const SpectrumEstimate spectrum_k =
@@ -492,7 +489,7 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
         const std::size_t n_int = static_cast<std::size_t>(
             std::floor(options.integration_fraction * static_cast<double>(post)));
         if (n_int < 2 || post - n_int < 2)
-            throw InputError(
+            throw gfdr::ConfigError(
                 "gravity-step runs have " + std::to_string(post) +
                 " samples after the step: too few to split into integration window and tail");
         std::vector<std::vector<double>> heights;
@@ -520,7 +517,7 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
             summary["band"] = {band_low, band_high};
         }
         if (grid.count == 0)
-            throw InputError(
+            throw gfdr::ConfigError(
                 "no frequency bins below omega_hat_max = " + format(options.omega_hat_max, 6) +
                 " (omega = " + format(omega_max, 6) +
                 "): raise --omega-hat-max or the record length");
@@ -799,14 +796,14 @@ void skip_transient(RunDirectory& run, double skip_time) {
     std::size_t first = 0;
     while (first < s.time.size() && s.time[first] - s.time.front() < skip_time) ++first;
     if (s.time.size() - first < 4)
-        throw InputError(run.path.string() + ": --skip-time " + format(skip_time, 6) +
-                         " leaves fewer than 4 samples of the time series");
+        throw gfdr::ConfigError(run.path.string() + ": --skip-time " + format(skip_time, 6) +
+                                " leaves fewer than 4 samples of the time series");
     for (auto* column : {&s.time, &s.height, &s.velocity, &s.kinetic_energy})
         column->erase(column->begin(), column->begin() + static_cast<long>(first));
 }
 
 int run(const AnalyzeOptions& options) {
-    if (!(options.skip_time >= 0.0)) throw InputError("--skip-time must be ≥ 0");
+    if (!(options.skip_time >= 0.0)) throw gfdr::ConfigError("--skip-time must be ≥ 0");
     std::vector<RunDirectory> runs;
     for (const std::string& d : options.run_directories) runs.push_back(read_run_directory(d));
     RunSet set = group_runs(std::move(runs));
@@ -861,27 +858,16 @@ int main(int argc, char** argv) {
     app.add_option("--python", options.python,
                    "Python interpreter for the plots (default /usr/bin/python3)");
     app.add_option("--plot-script", options.plot_script, "plotting script");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "analyze: usage error: " << e.what() << " (see --help)\n";
-        return 2;
-    }
+    gfdr::program::add_version_flag(app);
+    if (const auto code = gfdr::program::parse(app, argc, argv, "analyze")) return *code;
     options.step_scaling = !no_step_scaling;
     options.plots = !no_plots;
-    try {
-        return run(options);
-    } catch (const InputError& e) {
-        std::cerr << "analyze: error: " << e.what() << "\n";
-        return 2;
-    } catch (const std::invalid_argument& e) {
-        // The estimators reject inputs they cannot handle (too short, too few realizations).
-        std::cerr << "analyze: error: " << e.what() << "\n";
-        return 2;
-    } catch (const std::exception& e) {
-        std::cerr << "analyze: internal error: " << e.what() << "\n";
-        return 3;
-    }
+    return gfdr::program::run("analyze", [&] {
+        try {
+            return run(options);
+        } catch (const std::invalid_argument& e) {
+            // The estimators reject inputs they cannot handle (too short, too few realizations).
+            throw gfdr::ConfigError(e.what());
+        }
+    });
 }

@@ -1,13 +1,10 @@
 // make_fake_runs --out DIR: writes fake `simulate` run directories made of exact Langevin data
 // (io/fake_run_writer.hpp) — stationary_NNN and step_NNN — to try `analyze` and to test it end
 // to end before the engine exists. Exit codes: 0 ok, 2 usage error, 3 internal error.
+#include "program/program.hpp"
 #include "run_io/fake_run_writer.hpp"
 
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
-#include <exception>
-#include <iostream>
 
 int main(int argc, char** argv) {
     gfdr::analysis::FakeSceneSpec spec;
@@ -34,15 +31,9 @@ int main(int argc, char** argv) {
     app.add_option("--omega-hat", spec.omega_hat, "Omega_hat (default 1.7)");
     app.add_option("--effective-temperature", spec.effective_temperature,
                    "T_eff = M<V^2> (default 1.5)");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "make_fake_runs: usage error: " << e.what() << "\n";
-        return 2;
-    }
-    try {
+    gfdr::program::add_version_flag(app);
+    if (const auto code = gfdr::program::parse(app, argc, argv, "make_fake_runs")) return *code;
+    return gfdr::program::run("make_fake_runs", [&] {
         const std::filesystem::path root(out);
         char name[32];
         for (std::size_t r = 0; r < stationary; ++r) {
@@ -57,9 +48,6 @@ int main(int argc, char** argv) {
             gfdr::analysis::write_fake_run(root / name, step_spec, seed + 1,
                                            static_cast<long long>(r), true);
         }
-    } catch (const std::exception& e) {
-        std::cerr << "make_fake_runs: error: " << e.what() << "\n";
-        return 3;
-    }
-    return 0;
+        return 0;
+    });
 }

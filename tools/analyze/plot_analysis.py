@@ -14,22 +14,10 @@ import json
 import os
 import sys
 
-
-def read_table(path):
-    """A TSV table as {column name without unit: list of floats}, or None if absent."""
-    if not os.path.exists(path):
-        return None
-    header, rows = None, []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("#") or not line.strip():
-                continue
-            fields = line.rstrip("\n").split("\t")
-            if header is None:
-                header = [name.split("[")[0] for name in fields]
-            else:
-                rows.append([float(x) for x in fields])
-    return {name: [row[i] for row in rows] for i, name in enumerate(header)}
+# Built copies have gfdr_plot.py beside them; the source tree keeps it in tools/lib/plotting.
+_here = os.path.dirname(os.path.realpath(__file__))
+if not os.path.exists(os.path.join(_here, "gfdr_plot.py")):
+    sys.path.insert(0, os.path.join(_here, "..", "lib", "plotting"))
 
 
 def main(argv):
@@ -40,9 +28,7 @@ def main(argv):
         return 2
     out = positional[0]
     try:
-        import matplotlib
-
-        matplotlib.use("Agg")
+        import gfdr_plot
         import matplotlib.pyplot as plt
         import numpy as np
     except ImportError as error:
@@ -55,16 +41,14 @@ def main(argv):
     written = []
 
     def save(fig, name):
-        final = os.path.join(out, name)
-        temporary = os.path.join(out, "." + name + ".tmp.png")
-        fig.tight_layout()
-        fig.savefig(temporary, dpi=100)
-        plt.close(fig)
-        os.replace(temporary, final)
+        gfdr_plot.save(fig, os.path.join(out, name), dpi=100)
         written.append(name)
 
     def arrays(table, *names):
-        return [np.asarray(table[n]) for n in names]
+        return [table[n] for n in names]
+
+    def read_table(name):
+        return gfdr_plot.read_table(os.path.join(out, name))
 
     def fit_label(key):
         fit = summary.get(key)
@@ -76,14 +60,15 @@ def main(argv):
     band = summary.get("band")
     c_over_g = summary["dimensionless"]["c_over_g"]
 
-    spectrum = read_table(os.path.join(out, "spectrum.tsv"))
-    spectrum_k = read_table(os.path.join(out, "spectrum_K.tsv"))
+    spectrum = read_table("spectrum.tsv")
+    spectrum_k = read_table("spectrum_K.tsv")
     if spectrum:
         w, s, e, ok = arrays(spectrum, "omega", "S", "S_err", "reliable")
         keep = (ok > 0) & (w > 0)
         fig, ax = plt.subplots(figsize=(6.4, 4.6))
-        ax.fill_between(w[keep], (s - e)[keep], (s + e)[keep], color="C0", alpha=0.3, lw=0)
-        ax.loglog(w[keep], s[keep], color="C0", lw=1, label=r"$S(\omega)$ of $\delta Z$")
+        gfdr_plot.band(ax, w[keep], s[keep], e[keep], "C0", r"$S(\omega)$ of $\delta Z$")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
         if spectrum_k:
             wk, sk, ek, okk = arrays(spectrum_k, "omega", "S_K", "S_K_err", "reliable")
             kk = (okk > 0) & (wk > 0) & (sk > 0)
@@ -114,15 +99,14 @@ def main(argv):
         ax.legend(fontsize=8)
         save(fig, "spectrum_scaled.png")
 
-    response = read_table(os.path.join(out, "response.tsv"))
+    response = read_table("response.tsv")
     if response:
         wh, re, ree, im, ime, ref, imf = arrays(response, "omega_hat", "chi_hat_re", "chi_hat_re_err",
                                                 "chi_hat_im", "chi_hat_im_err", "chi_hat_re_fit",
                                                 "chi_hat_im_fit")
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True)
         for ax, y, ye, yf, name in ((a1, re, ree, ref, r"$\hat\chi'$"), (a2, im, ime, imf, r"$\hat\chi''$")):
-            ax.fill_between(wh, y - ye, y + ye, color="C0", alpha=0.3, lw=0)
-            ax.plot(wh, y, color="C0", lw=1, label="data")
+            gfdr_plot.band(ax, wh, y, ye, "C0", "data")
             if np.isfinite(yf).any():
                 ax.plot(wh, yf, color="C3", lw=1.2, label=fit_label("fit_response"))
             ax.axhline(0, color="0.6", lw=0.5)
@@ -134,46 +118,33 @@ def main(argv):
                      + (", scaling relation applied" if r["scaling_relation_applied"] else ""))
         save(fig, "response.png")
 
-    relaxation = read_table(os.path.join(out, "response_time.tsv"))
+    relaxation = read_table("response_time.tsv")
     if relaxation:
         t, m, e = arrays(relaxation, "t_since_step", "mean_Z_minus_Z_inf", "mean_Z_minus_Z_inf_err")
         fig, ax = plt.subplots(figsize=(6.4, 4.0))
-        ax.fill_between(t, m - e, m + e, color="C0", alpha=0.3, lw=0)
-        ax.plot(t, m, color="C0", lw=1)
+        gfdr_plot.band(ax, t, m, e, "C0")
         ax.axhline(0, color="0.6", lw=0.5)
         ax.set_xlabel(r"$t - t_{\rm step}$ [$\tau$]")
         ax.set_ylabel(r"$\langle Z\rangle_t - Z_\infty$ [$\sigma$]")
         save(fig, "response_time.png")
 
-    fdr = read_table(os.path.join(out, "fdr.tsv"))
+    fdr = read_table("fdr.tsv")
     if fdr:
         w, l, le, r, re, z, used = arrays(fdr, "omega", "lhs_omega_S_over_2Teff", "lhs_err",
                                           "rhs_chi_im", "rhs_err", "z", "used_in_band_statistic")
         stat = summary["fdr"]
-        fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True,
-                                     gridspec_kw={"height_ratios": [3, 1]})
-        a1.fill_between(w, l - le, l + le, color="C0", alpha=0.3, lw=0)
-        a1.plot(w, l, color="C0", lw=1, label=r"$\omega S(\omega)/2k_BT_{\rm eff}$")
-        a1.fill_between(w, r - re, r + re, color="C3", alpha=0.3, lw=0)
-        a1.plot(w, r, color="C3", lw=1, label=r"$\chi''(\omega)$")
+        fig, (a1, a2) = gfdr_plot.fdr_figure()
+        gfdr_plot.fdr_panel(a1, a2, w, l, le, r, re,
+                            fluctuation_label=r"$\omega S(\omega)/2k_BT_{\rm eff}$",
+                            z=z, used=used, band_range=band)
         a1.set_ylabel(r"[$\tau^2/m$]")
-        a1.legend()
         a1.set_title(f"FDR: $\\chi^2$ = {stat['chi_square']:.1f} over {stat['points']} bins, "
                      f"p = {stat['p_value']:.3g}; $T_{{\\rm eff}}$ = "
                      f"{summary['effective_temperature']['value']:.4g}", fontsize=10)
-        sel = used > 0
-        a2.axhline(0, color="0.6", lw=0.5)
-        a2.plot(w, z, color="0.5", lw=0.6)
-        a2.plot(w[sel], z[sel], "o", ms=3, color="k", label="in band statistic")
-        a2.set_ylabel("z")
         a2.set_xlabel(r"$\omega$ [$\tau^{-1}$]")
-        a2.legend(fontsize=8)
-        for ax in (a1, a2):
-            if band:
-                ax.axvspan(band[0], band[1], color="0.93", zorder=0)
         save(fig, "fdr.png")
 
-    velocity = read_table(os.path.join(out, "velocity_distribution.tsv"))
+    velocity = read_table("velocity_distribution.tsv")
     if velocity:
         lo, hi, p, pe, g = arrays(velocity, "C_low", "C_high", "P", "P_err", "P_gaussian")
         centre = 0.5 * (lo + hi)
@@ -191,7 +162,7 @@ def main(argv):
         ax.legend()
         save(fig, "velocity_distribution.png")
 
-    profile = read_table(os.path.join(out, "profile.tsv"))
+    profile = read_table("profile.tsv")
     if profile:
         zc = np.asarray(profile["z"])
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)

@@ -4,8 +4,8 @@ find_package(MPI COMPONENTS CXX)
 
 add_executable(reproduce reproduce.cpp plan.cpp campaign.cpp figures.cpp realization_file.cpp
                run_ledger.cpp)
-target_link_libraries(reproduce PRIVATE gfdr_measure OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(reproduce PRIVATE GFDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(reproduce PRIVATE gfdr_measure gfdr_program OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+gfdr_plot_script(reproduce ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures.py)
 if(MPI_CXX_FOUND)
   target_link_libraries(reproduce PRIVATE MPI::MPI_CXX)
   target_compile_definitions(reproduce PRIVATE GFDR_WITH_MPI)

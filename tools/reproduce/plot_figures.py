@@ -6,12 +6,16 @@ each Fig. 11 panel.
 Usage: plot_figures.py FIGURES_DIR
 """
 import json
+import os
 import pathlib
 import sys
 
-import matplotlib
+# Built copies have gfdr_plot.py beside them; the source tree keeps it in tools/lib/plotting.
+_here = os.path.dirname(os.path.realpath(__file__))
+if not os.path.exists(os.path.join(_here, "gfdr_plot.py")):
+    sys.path.insert(0, os.path.join(_here, "..", "lib", "plotting"))
 
-matplotlib.use("Agg")
+import gfdr_plot  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
@@ -61,9 +65,7 @@ def draw(path):
     if scale != "paper":
         title += f"  [{scale.upper()} scale]"
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path.with_suffix(".png"), dpi=110)
-    plt.close(fig)
+    gfdr_plot.save(fig, path.with_suffix(".png"), dpi=110)
 
 
 def draw_ratio(path):
@@ -93,9 +95,7 @@ def draw_ratio(path):
     if figure.get("scale", "") != "paper":
         title += f"  [{figure.get('scale', '').upper()} scale]"
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path.with_name("fig11_ratio.png"), dpi=110)
-    plt.close(fig)
+    gfdr_plot.save(fig, path.with_name("fig11_ratio.png"), dpi=110)
 
 
 def main():

@@ -4,12 +4,12 @@
 #include "campaign.hpp"
 #include "dirty_tree.hpp"
 #include "figures.hpp"
+#include "program/program.hpp"
 #include "realization_file.hpp"
 #include "reference_engine/atomic_file.hpp"
 #include "reference_engine/errors.hpp"
 #include "reference_engine/run_info.hpp"
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #ifdef GFDR_WITH_MPI
@@ -25,10 +25,6 @@
 #include <iostream>
 #include <sstream>
 #include <system_error>
-
-#ifndef GFDR_SOURCE_DIR
-#error "GFDR_SOURCE_DIR must name the source tree (for plot_figures.py)"
-#endif
 
 namespace gfdr::reproduce {
 namespace {
@@ -335,10 +331,9 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     write_file_atomically(out + "/figures/REPORT.md", report(options, all, earlier));
     if (totals) write_timings(options, *totals, figures);
     if (!no_plots) {
-        const std::string command = "/usr/bin/python3 " + std::string(GFDR_SOURCE_DIR) +
-                                    "/tools/reproduce/plot_figures.py '" + out + "/figures'";
-        if (std::system(command.c_str()) != 0) {
-            std::cerr << "reproduce: plotting failed (" << command << ")\n";
+        if (program::run_script("plot_figures.py", {out + "/figures"}, false) != 0) {
+            std::cerr << "reproduce: plotting failed (plot_figures.py beside the program, on "
+                      << out << "/figures)\n";
             return 3;
         }
     }
@@ -368,8 +363,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     app.add_option("--seed", options.seed, "seed of every stream");
     bool no_plots = false, keep_earlier = false, status = false, allow_dirty = false;
     app.add_flag("--quiet", options.quiet, "no progress on stderr");
-    app.set_version_flag("--version", gfdr::version_string(),
-                         "the version every output of this build carries");
+    program::add_version_flag(app);
     app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
     app.add_flag("--report-only", options.report_only,
                  "run nothing: reduce the realizations present (an interim report; figures with "
@@ -385,13 +379,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
                  "run nothing: print what is done and what is left of the campaign in --out, "
                  "per scene, with the events left and the hours they take at the planning rate "
                  "on --threads threads");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "reproduce: " << e.what() << "\n";
-        return 2;
-    }
+    if (const auto code = program::parse(app, argc, argv, "reproduce")) return *code;
     options.scale = scale == "paper"  ? CampaignScale::paper
                     : scale == "tiny" ? CampaignScale::tiny
                                       : CampaignScale::preview;
@@ -513,16 +501,9 @@ int main(int argc, char** argv) {
     const auto barrier = [] {};
     const auto sum_over_ranks = [](double x) { return x; };
 #endif
-    int status = 3;
-    try {
-        status = gfdr::reproduce::run(argc, argv, rank, ranks, barrier, sum_over_ranks);
-    } catch (const gfdr::ConfigError& error) {
-        std::cerr << "reproduce: " << error.what() << "\n";
-        status = 2;
-    } catch (const std::exception& error) {
-        std::cerr << "reproduce: internal error: " << error.what() << "\n";
-        status = 3;
-    }
+    const int status = gfdr::program::run("reproduce", [&] {
+        return gfdr::reproduce::run(argc, argv, rank, ranks, barrier, sum_over_ranks);
+    });
 #ifdef GFDR_WITH_MPI
     if (status != 0 && ranks > 1) MPI_Abort(MPI_COMM_WORLD, status);
     MPI_Finalize();

@@ -2,7 +2,7 @@
 """include_rules.py ROOT: every #include "..." of the C++ sources under ROOT follows the layer
 rules of docs/ARCHITECTURE.md. A header of the same folder is included by its bare name; any
 other by its prefixed path ("reference_engine/X.hpp", "analysis/X.hpp", "run_io/X.hpp",
-"measure/X.hpp", "verification/X.hpp"), and only from a layer allowed to use it. Tests may also
+"measure/X.hpp", "program/X.hpp", "verification/X.hpp"), and only from a layer allowed to use it. Tests may also
 include the test support of the layers they may use ("analysis/tests/X.hpp"). Prints each
 violation; exit 1 if any."""
 import os
@@ -15,6 +15,7 @@ LAYERS = [
     ("tools/lib/analysis/", "analysis"),
     ("tools/lib/run_io/", "run_io"),
     ("tools/lib/measure/", "measure"),
+    ("tools/lib/program/", "program"),
     ("tools/analyze/", "analyze"),
     ("tools/reproduce/", "reproduce"),
     ("tools/", "tools"),
@@ -25,17 +26,18 @@ LAYERS = [
 ALLOWED = {
     "engine": set(),
     "analysis": set(),
-    "run_io": {"analysis"},
+    "run_io": {"engine", "analysis"},
     "measure": {"engine", "analysis"},
-    "analyze": {"analysis", "run_io"},
-    "reproduce": {"engine", "analysis", "measure"},
-    "tools": {"engine"},
-    "verification": {"engine", "analysis", "measure"},
-    "benchmarks": {"engine", "analysis", "measure"},
+    "program": {"engine"},
+    "analyze": {"engine", "analysis", "run_io", "program"},
+    "reproduce": {"engine", "analysis", "measure", "program"},
+    "tools": {"engine", "program"},
+    "verification": {"engine", "analysis", "measure", "program"},
+    "benchmarks": {"engine", "analysis", "measure", "program"},
 }
 # Prefix of an include -> the layer it names.
 PREFIXES = {"reference_engine": "engine", "analysis": "analysis", "run_io": "run_io",
-            "measure": "measure", "verification": "verification"}
+            "measure": "measure", "program": "program", "verification": "verification"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 
 
@@ -74,7 +76,7 @@ def violations(root):
                     yield "%s: \"%s\" names no layer (prefixes: %s)" % (
                         path, include, ", ".join(sorted(PREFIXES)))
                     continue
-                target = ("tools/lib/" + include) if used in ("analysis", "run_io", "measure") \
+                target = ("tools/lib/" + include) if used in ("analysis", "run_io", "measure", "program") \
                     else include
                 if not os.path.exists(os.path.join(root, target)):
                     yield "%s: \"%s\" does not exist" % (path, include)

@@ -94,7 +94,7 @@ class AnalyzeCli : public ::testing::Test {
         return to;
     }
 
-    // Exit code 2, a single "analyze: error"/"usage error" line, and `out` not created.
+    // Exit code 2, a single "analyze: ..." line, and `out` not created.
     static void expect_input_error(std::vector<std::string> args, const std::string& must_mention) {
         const fs::path out = root_ / "should_not_exist";
         fs::remove_all(out);
@@ -305,7 +305,7 @@ TEST_F(AnalyzeCli, MalformedTablesAreInputErrors) {
 TEST_F(AnalyzeCli, UsageErrorsExitWithTwo) {
     const CommandResult r = run({stationary_[0]});
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.err.find("usage error"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("(see --help)"), std::string::npos) << r.err;
     const CommandResult help = run({"--help"});
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_NE(help.out.find("--band-low"), std::string::npos);

@@ -8,4 +8,4 @@ add_library(gfdr_run_io STATIC
   tsv_table.cpp
 )
 target_include_directories(gfdr_run_io PUBLIC ${PROJECT_SOURCE_DIR}/tools/lib)
-target_link_libraries(gfdr_run_io PUBLIC gfdr_analysis nlohmann_json::nlohmann_json)
+target_link_libraries(gfdr_run_io PUBLIC gfdr_analysis gfdr_engine nlohmann_json::nlohmann_json)

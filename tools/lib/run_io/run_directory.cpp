@@ -1,6 +1,6 @@
 #include "run_directory.hpp"
 
-#include "input_error.hpp"
+#include "reference_engine/errors.hpp"
 
 #include <array>
 #include <cmath>
@@ -16,7 +16,7 @@ using nlohmann::json;
 const json& require(const json& object, const char* key, const std::filesystem::path& file,
                     const char* where) {
     if (!object.is_object() || !object.contains(key))
-        throw InputError(file.string() + ": " + where + " lacks key \"" + key + "\"");
+        throw gfdr::ConfigError(file.string() + ": " + where + " lacks key \"" + key + "\"");
     return object.at(key);
 }
 
@@ -24,33 +24,34 @@ double require_number(const json& object, const char* key, const std::filesystem
                       const char* where) {
     const json& v = require(object, key, file, where);
     if (!v.is_number())
-        throw InputError(file.string() + ": " + where + "." + key + " must be a number, got " +
-                         v.dump());
+        throw gfdr::ConfigError(file.string() + ": " + where + "." + key +
+                                " must be a number, got " + v.dump());
     return v.get<double>();
 }
 
 void require_positive(double value, const char* key, const std::filesystem::path& file) {
     if (!(std::isfinite(value) && value > 0.0))
-        throw InputError(file.string() + ": scene." + key + " must be > 0, got " +
-                         std::to_string(value));
+        throw gfdr::ConfigError(file.string() + ": scene." + key + " must be > 0, got " +
+                                std::to_string(value));
 }
 
 RunScene read_scene(const std::filesystem::path& file) {
     std::ifstream in(file);
-    if (!in) throw InputError(file.string() + ": cannot open (missing file?)");
+    if (!in) throw gfdr::ConfigError(file.string() + ": cannot open (missing file?)");
     json summary;
     try {
         summary = json::parse(in);
     } catch (const json::parse_error& e) {
-        throw InputError(file.string() + ": not valid JSON (" + e.what() + ")");
+        throw gfdr::ConfigError(file.string() + ": not valid JSON (" + e.what() + ")");
     }
     const json& scene = require(summary, "scene", file, "summary");
     RunScene s;
     s.json = scene;
     const json& particles = require(scene, "particles", file, "scene");
     if (!particles.is_number_integer() || particles.get<long long>() < 1)
-        throw InputError(file.string() + ": scene.particles must be a positive integer, got " +
-                         particles.dump());
+        throw gfdr::ConfigError(file.string() +
+                                ": scene.particles must be a positive integer, got " +
+                                particles.dump());
     s.particles = particles.get<long long>();
     s.width = require_number(scene, "width", file, "scene");
     s.gravity = require_number(scene, "gravity", file, "scene");
@@ -66,10 +67,10 @@ RunScene read_scene(const std::filesystem::path& file) {
         g.time = require_number(step, "time", file, "scene.gravity_step");
         g.delta = require_number(step, "delta", file, "scene.gravity_step");
         if (!(std::isfinite(g.delta) && g.delta != 0.0 && s.gravity + g.delta > 0.0))
-            throw InputError(file.string() +
-                             ": scene.gravity_step.delta must be non-zero with "
-                             "g + delta > 0, got " +
-                             std::to_string(g.delta));
+            throw gfdr::ConfigError(file.string() +
+                                    ": scene.gravity_step.delta must be non-zero with "
+                                    "g + delta > 0, got " +
+                                    std::to_string(g.delta));
         s.gravity_step = g;
     }
     return s;
@@ -91,7 +92,7 @@ std::optional<RunTotals> read_this_run(const std::filesystem::path& file) {
     t.bottom_wall_energy = require_number(totals, "bottom_wall_energy", file, "this_run.totals");
     t.dissipated_energy = require_number(totals, "dissipated_energy", file, "this_run.totals");
     if (!(t.duration > 0.0))
-        throw InputError(file.string() + ": end_time - start_time must be > 0");
+        throw gfdr::ConfigError(file.string() + ": end_time - start_time must be > 0");
     return t;
 }
 
@@ -99,7 +100,7 @@ std::optional<RunTotals> read_this_run(const std::filesystem::path& file) {
 
 RunDirectory read_run_directory(const std::filesystem::path& directory) {
     if (!std::filesystem::is_directory(directory))
-        throw InputError(directory.string() + ": not a directory");
+        throw gfdr::ConfigError(directory.string() + ": not a directory");
     RunDirectory run;
     run.path = directory;
     run.scene = read_scene(directory / "summary.json");
@@ -109,8 +110,8 @@ RunDirectory read_run_directory(const std::filesystem::path& directory) {
     const std::filesystem::path series_file = directory / "timeseries.tsv";
     TsvTable series = read_tsv_table(series_file, series_columns);
     if (series.rows() < 4)
-        throw InputError(series_file.string() + ": only " + std::to_string(series.rows()) +
-                         " rows (need at least 4)");
+        throw gfdr::ConfigError(series_file.string() + ": only " + std::to_string(series.rows()) +
+                                " rows (need at least 4)");
     run.series.time = series.column("time");
     run.series.height = series.column("Z");
     run.series.velocity = series.column("Vz");
@@ -122,13 +123,14 @@ RunDirectory read_run_directory(const std::filesystem::path& directory) {
     for (std::size_t k = 0; k < run.series.time.size(); ++k) {
         const double expected = t0 + static_cast<double>(k) * dt;
         if (std::abs(run.series.time[k] - expected) > 1e-6 * dt + 1e-12 * std::abs(expected))
-            throw InputError(series_file.string() + ": row " + std::to_string(k + 1) +
-                             " is at time " + std::to_string(run.series.time[k]) + ", expected " +
-                             std::to_string(expected) + " (rows must be sample_interval apart)");
+            throw gfdr::ConfigError(series_file.string() + ": row " + std::to_string(k + 1) +
+                                    " is at time " + std::to_string(run.series.time[k]) +
+                                    ", expected " + std::to_string(expected) +
+                                    " (rows must be sample_interval apart)");
         if (!std::isfinite(run.series.height[k]) || !std::isfinite(run.series.velocity[k]) ||
             !std::isfinite(run.series.kinetic_energy[k]))
-            throw InputError(series_file.string() + ": row " + std::to_string(k + 1) +
-                             " has a non-finite Z, Vz or K");
+            throw gfdr::ConfigError(series_file.string() + ": row " + std::to_string(k + 1) +
+                                    " has a non-finite Z, Vz or K");
     }
 
     constexpr std::array<std::string_view, 1> profile_columns{"z"};

@@ -54,7 +54,7 @@ struct RunDirectory {
     TsvTable profile;
 };
 
-// Throws InputError naming the file for anything missing or malformed: absent files, JSON
+// Throws ConfigError naming the file for anything missing or malformed: absent files, JSON
 // syntax, missing or mistyped scene keys, non-positive N, L, g or sample interval, missing
 // columns, fewer than 4 rows, or rows not uniformly spaced by sample_interval.
 RunDirectory read_run_directory(const std::filesystem::path& directory);

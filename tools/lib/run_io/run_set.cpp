@@ -1,6 +1,6 @@
 #include "run_set.hpp"
 
-#include "input_error.hpp"
+#include "reference_engine/errors.hpp"
 
 #include <filesystem>
 #include <set>
@@ -33,14 +33,16 @@ std::string first_difference(const json& a, const json& b) {
 void require_same(const json& a, const json& b, const RunDirectory& run_a,
                   const RunDirectory& run_b, const char* what) {
     if (a != b)
-        throw InputError("runs " + run_a.path.string() + " and " + run_b.path.string() +
-                         " are not " + what + ": scene." + first_difference(a, b) + " differs");
+        throw gfdr::ConfigError("runs " + run_a.path.string() + " and " + run_b.path.string() +
+                                " are not " + what + ": scene." + first_difference(a, b) +
+                                " differs");
 }
 
 void check_group(const std::vector<RunDirectory>& group, const char* name) {
     if (group.size() == 1)
-        throw InputError("only 1 " + std::string(name) + " run (" + group.front().path.string() +
-                         "): need at least 2 realizations for an error bar");
+        throw gfdr::ConfigError("only 1 " + std::string(name) + " run (" +
+                                group.front().path.string() +
+                                "): need at least 2 realizations for an error bar");
     // A copied run is not a new realization: (seed, realization) must be unique in a group.
     std::set<std::pair<std::string, std::string>> seen;
     for (const RunDirectory& r : group) {
@@ -49,9 +51,9 @@ void check_group(const std::vector<RunDirectory>& group, const char* name) {
         const auto id =
             std::make_pair(s.value("seed", json()).dump(), s.value("realization", json()).dump());
         if (!seen.insert(id).second)
-            throw InputError(r.path.string() + ": another " + name + " run has the same seed " +
-                             id.first + " and realization " + id.second +
-                             " (a copied run is not a new realization)");
+            throw gfdr::ConfigError(r.path.string() + ": another " + name +
+                                    " run has the same seed " + id.first + " and realization " +
+                                    id.second + " (a copied run is not a new realization)");
     }
     for (std::size_t i = 1; i < group.size(); ++i)
         require_same(without(group[0].scene.json, {"seed", "realization"}),
@@ -67,11 +69,11 @@ json physical_scene(const json& scene) {
 }
 
 RunSet group_runs(std::vector<RunDirectory> runs) {
-    if (runs.empty()) throw InputError("no run directories given");
+    if (runs.empty()) throw gfdr::ConfigError("no run directories given");
     std::set<std::filesystem::path> seen_paths;
     for (const RunDirectory& r : runs)
         if (!seen_paths.insert(std::filesystem::weakly_canonical(r.path)).second)
-            throw InputError(r.path.string() + ": run directory given twice");
+            throw gfdr::ConfigError(r.path.string() + ": run directory given twice");
     for (std::size_t i = 1; i < runs.size(); ++i)
         require_same(physical_scene(runs[0].scene.json), physical_scene(runs[i].scene.json),
                      runs[0], runs[i], "of the same physical scene");

@@ -22,7 +22,7 @@ struct RunSet {
     }
 };
 
-// Throws InputError naming the two runs and the first differing key.
+// Throws ConfigError naming the two runs and the first differing key.
 RunSet group_runs(std::vector<RunDirectory> runs);
 
 // The scene with the per-realization and per-protocol keys removed (see above).

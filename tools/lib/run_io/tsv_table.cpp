@@ -1,6 +1,6 @@
 #include "tsv_table.hpp"
 
-#include "input_error.hpp"
+#include "reference_engine/errors.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -40,7 +40,7 @@ std::string_view trim(std::string_view s) {
 TsvTable read_tsv_table(const std::filesystem::path& path,
                         std::span<const std::string_view> required_columns) {
     std::ifstream in(path);
-    if (!in) throw InputError(path.string() + ": cannot open (missing file?)");
+    if (!in) throw gfdr::ConfigError(path.string() + ": cannot open (missing file?)");
     TsvTable table;
     std::string line;
     std::size_t line_number = 0;
@@ -60,26 +60,28 @@ TsvTable read_tsv_table(const std::filesystem::path& path,
             for (std::string_view required : required_columns)
                 if (std::find(table.header.begin(), table.header.end(), required) ==
                     table.header.end())
-                    throw InputError(where + "header lacks column '" + std::string(required) + "'");
+                    throw gfdr::ConfigError(where + "header lacks column '" +
+                                            std::string(required) + "'");
             table.columns.resize(table.header.size());
             have_header = true;
             continue;
         }
         if (fields.size() != table.header.size())
-            throw InputError(where + "expected " + std::to_string(table.header.size()) +
-                             " tab-separated fields, found " + std::to_string(fields.size()));
+            throw gfdr::ConfigError(where + "expected " + std::to_string(table.header.size()) +
+                                    " tab-separated fields, found " +
+                                    std::to_string(fields.size()));
         for (std::size_t c = 0; c < fields.size(); ++c) {
             const std::string_view field = trim(fields[c]);
             double value = 0.0;
             const auto result = std::from_chars(field.data(), field.data() + field.size(), value);
             if (result.ec != std::errc() || result.ptr != field.data() + field.size())
-                throw InputError(where + "field " + std::to_string(c + 1) + " ('" +
-                                 std::string(field) + "') of column '" + table.header[c] +
-                                 "' is not a number");
+                throw gfdr::ConfigError(where + "field " + std::to_string(c + 1) + " ('" +
+                                        std::string(field) + "') of column '" + table.header[c] +
+                                        "' is not a number");
             table.columns[c].push_back(value);
         }
     }
-    if (!have_header) throw InputError(path.string() + ": no header line (empty table?)");
+    if (!have_header) throw gfdr::ConfigError(path.string() + ": no header line (empty table?)");
     return table;
 }
 

@@ -20,7 +20,7 @@ struct TsvTable {
     const std::vector<double>& column(std::string_view name) const;
 };
 
-// Throws InputError ("path:line: what") for a missing file, no header, a missing required
+// Throws ConfigError ("path:line: what") for a missing file, no header, a missing required
 // column, a row with the wrong number of fields or a field that is not a number.
 TsvTable read_tsv_table(const std::filesystem::path& path,
                         std::span<const std::string_view> required_columns);
