@@ -12,47 +12,54 @@ endif()
 option(GFDR_WERROR "Treat compiler warnings as errors" ON)
 option(GFDR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-# Results must not depend on the CPU: no fused multiply-add contraction, never -ffast-math.
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
-if(GFDR_WERROR)
-  add_compile_options(-Werror)
-endif()
+option(GFDR_ENGINE_ONLY "Configure only the engine and simulate: no GoogleTest, Google Benchmark, FFTW, GSL, Eigen or OpenMP needed" OFF)
+
+# Our targets' flags, carried by the engine and analysis libraries (which every target of ours
+# links) and by the tests: warnings, and results that do not depend on the CPU (no fused
+# multiply-add contraction, never -ffast-math).
+add_library(gfdr_flags INTERFACE)
+target_compile_options(gfdr_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
+                                            $<$<BOOL:${GFDR_WERROR}>:-Werror>)
 if(GFDR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+if(GFDR_ENGINE_ONLY)
+  add_subdirectory(reference_engine)
+  add_subdirectory(tools)
+  return()
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(GSL REQUIRED)
 find_package(Eigen3 CONFIG REQUIRED)
 find_package(GTest CONFIG REQUIRED)
 find_package(benchmark CONFIG REQUIRED)
-find_package(tomlplusplus CONFIG REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
-find_package(nlohmann_json CONFIG REQUIRED)
-find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 enable_testing()
 include(GoogleTest)
 
 # One way to add a GoogleTest executable: its sources, its libraries, its CTest labels
-# (unit, verification, golden, bench, soak).
+# (unit, physics, verification, golden, bench, soak, calibration).
 function(gfdr_add_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} gfdr_flags GTest::gtest_main)
+  list(GET ARG_LABELS 0 first_label)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${first_label} DISCOVERY_TIMEOUT 60)
+  # A list does not survive discovery's properties: every label is set again afterwards, on the
+  # list of the tests discovered (${name}_TESTS).
+  set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${labels_file}
+       "if(DEFINED ${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 endfunction()
-
-# For working on the analysis layer alone (it does not depend on the engine).
-option(GFDR_ANALYSIS_ONLY "Configure only the analysis library, run_io and analyze" OFF)
-if(GFDR_ANALYSIS_ONLY)
-  add_subdirectory(tools/lib)
-  add_subdirectory(tools/analyze)
-  return()
-endif()
 
 add_subdirectory(reference_engine)
 add_subdirectory(tools)

@@ -22,8 +22,11 @@ add_dependencies(gfdr_engine gfdr_version)
 # Included as "reference_engine/X.hpp"; the generated sources include their headers by name.
 target_include_directories(gfdr_engine PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR}
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gfdr_engine PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(gfdr_engine PUBLIC gfdr_flags tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
+if(GFDR_ENGINE_ONLY)
+  return()
+endif()
 add_subdirectory(tests)
 add_subdirectory(fuzz)
 

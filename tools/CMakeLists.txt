@@ -2,6 +2,9 @@ add_executable(simulate simulate.cpp)
 target_link_libraries(simulate PRIVATE gfdr_engine gfdr_program)
 
 add_subdirectory(lib)
+if(GFDR_ENGINE_ONLY)
+  return()
+endif()
 add_subdirectory(analyze)
 
 add_executable(golden-diff golden_diff.cpp)
@@ -33,3 +36,10 @@ set_tests_properties(version_flag PROPERTIES LABELS programs)
 add_test(NAME include_rules
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/include_rules_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(include_rules PROPERTIES LABELS unit)
+
+# The engine-only build, configured and built from scratch without the test, benchmark and
+# analysis dependencies (about a minute of compiling).
+add_test(NAME engine_only_build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/engine_only_build_test.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/engine_only)
+set_tests_properties(engine_only_build PROPERTIES LABELS programs TIMEOUT 600)

@@ -3,6 +3,10 @@ gfdr_add_gtest(engine_unit_tests
           simulation_test.cpp continuation_test.cpp
   LIBS gfdr_engine
   LABELS unit)
+# The physics of the engine (label physics, also unit): event by event against the oracle, the
+# long-run statistics of both, no overlap over ten million events, exact conservation and
+# bookkeeping.
+gfdr_add_gtest(engine_physics_tests SOURCES physics_test.cpp LIBS gfdr_engine LABELS unit physics)
 
 # The simulate program on bad input: one clear line on stderr, exit code 2, nothing written.
 add_test(NAME simulate_bad_input

@@ -17,7 +17,7 @@ add_library(gfdr_analysis STATIC
   windowed_fdr.cpp
 )
 target_include_directories(gfdr_analysis PUBLIC ${PROJECT_SOURCE_DIR}/tools/lib)
-target_link_libraries(gfdr_analysis PRIVATE PkgConfig::FFTW3 GSL::gsl Eigen3::Eigen)
+target_link_libraries(gfdr_analysis PUBLIC gfdr_flags PRIVATE PkgConfig::FFTW3 GSL::gsl Eigen3::Eigen)
 
 # Tests: label `unit`, fixed seeds, under a minute in total on 2 cores.
 gfdr_add_gtest(analysis_closed_form_test SOURCES tests/closed_form_test.cpp

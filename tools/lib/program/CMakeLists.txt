@@ -14,4 +14,6 @@ function(gfdr_plot_script target script)
                  ${CMAKE_CURRENT_BINARY_DIR}/gfdr_plot.py COPYONLY)
 endfunction()
 
-gfdr_add_gtest(program_test SOURCES tests/program_test.cpp LIBS gfdr_program LABELS unit)
+if(NOT GFDR_ENGINE_ONLY)
+  gfdr_add_gtest(program_test SOURCES tests/program_test.cpp LIBS gfdr_program LABELS unit)
+endif()

@@ -30,6 +30,7 @@ std::filesystem::path folder();
 
 // /usr/bin/python3 SCRIPT ARGS... for a script beside the executable, with its output kept or
 // discarded; returns the command's exit status (non-zero when it could not run).
-int run_script(const std::string& script, const std::vector<std::string>& args, bool discard_output);
+int run_script(const std::string& script, const std::vector<std::string>& args,
+               bool discard_output);
 
 } // namespace gfdr::program

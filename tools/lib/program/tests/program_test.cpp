@@ -23,7 +23,8 @@ TEST(ProgramRun, MapsEachErrorToItsExitCodeAndOneLine) {
     EXPECT_EQ(run_captured([] { return 0; }, printed), 0);
     EXPECT_EQ(printed, "");
     EXPECT_EQ(run_captured([] { return 1; }, printed), 1);
-    EXPECT_EQ(run_captured([]() -> int { throw ConfigError("scene.toml: system.n = 0"); }, printed), 2);
+    EXPECT_EQ(run_captured([]() -> int { throw ConfigError("scene.toml: system.n = 0"); }, printed),
+              2);
     EXPECT_EQ(printed, "prog: scene.toml: system.n = 0\n");
     EXPECT_EQ(run_captured([]() -> int { throw SimulationError("stalled clock"); }, printed), 3);
     EXPECT_EQ(printed, "prog: stalled clock\n");
@@ -31,8 +32,7 @@ TEST(ProgramRun, MapsEachErrorToItsExitCodeAndOneLine) {
     EXPECT_EQ(printed, "prog: internal error: bug\n");
 }
 
-std::optional<int> parse_words(std::vector<std::string> words, std::string& out,
-                               std::string& err) {
+std::optional<int> parse_words(std::vector<std::string> words, std::string& out, std::string& err) {
     CLI::App app{"test"};
     int value = 0;
     app.add_option("--value", value)->check(CLI::Range(1, 9));
@@ -64,7 +64,8 @@ TEST(ProgramFolder, HoldsTheRunningExecutableAndItsScripts) {
     const std::filesystem::path here = folder();
     EXPECT_TRUE(std::filesystem::exists(here / "program_test"));
     const std::filesystem::path script = here / "program_test_script.py";
-    std::ofstream(script) << "import sys\nsys.exit(0 if sys.argv[1:] == [\"a b\", \"it's\"] else 5)\n";
+    std::ofstream(script)
+        << "import sys\nsys.exit(0 if sys.argv[1:] == [\"a b\", \"it's\"] else 5)\n";
     EXPECT_EQ(run_script("program_test_script.py", {"a b", "it's"}, true), 0);
     EXPECT_NE(run_script("program_test_script.py", {"a", "b"}, true), 0);
     EXPECT_NE(run_script("no_such_script.py", {}, true), 0);
