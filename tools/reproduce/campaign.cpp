@@ -382,8 +382,8 @@ std::string realization_path(const std::string& out, const std::string& scene,
 BaseState read_base_state(const std::string& out, const std::string& scene) {
     std::ifstream in(base_path(out, scene));
     if (!in)
-        throw ConfigError(base_path(out, scene) +
-                          ": missing (the campaign has not reached this scene)");
+        throw NotComputedYet(base_path(out, scene) +
+                             ": missing (the campaign has not reached this scene)");
     const nlohmann::json j = nlohmann::json::parse(in);
     BaseState b;
     b.time_scale = j.at("time_scale");

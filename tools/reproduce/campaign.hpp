@@ -20,6 +20,7 @@
 
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,6 +40,14 @@ struct CampaignOptions {
     int rank = 0, ranks = 1;
     std::function<void()> barrier = [] {}; // waits for every rank
     std::function<double(double)> sum_over_ranks = [](double x) { return x; };
+};
+
+// A file the reductions need is not there yet (the campaign has not reached it): an interim
+// report (--report-only) leaves out what needed it; anywhere else it is an internal error. Bad
+// or damaged files are ConfigErrors, never this.
+class NotComputedYet : public std::runtime_error {
+  public:
+    using std::runtime_error::runtime_error;
 };
 
 // What the stationarity task found, read back by the realizations and the reductions.

@@ -87,7 +87,8 @@ class Campaign {
         for (int j = 1; j < sizes_.groups; ++j) {
             auto rung = read_realization(realization_path(options_.out, name, "rung", j));
             if (!rung)
-                throw ConfigError(realization_path(options_.out, name, "rung", j) + ": missing");
+                throw NotComputedYet(realization_path(options_.out, name, "rung", j) +
+                                     ": missing");
             rungs.push_back(std::move(*rung));
         }
         std::vector<double> k, kc, z;
@@ -124,7 +125,7 @@ class Campaign {
         return d;
     }
     // The scene's realizations of `kind`, read when a figure first asks for them; throws
-    // ConfigError if one is missing (an interim report then leaves out what needed them).
+    // NotComputedYet if one is missing (an interim report then leaves out what needed them).
     const std::vector<Realization>& runs(SceneData& d, const std::string& kind) {
         auto found = d.runs.find(kind);
         if (found != d.runs.end()) return found->second;
@@ -135,7 +136,7 @@ class Campaign {
         for (int i = 0; i < count; ++i) {
             const std::string path = realization_path(options_.out, d.needs.name, kind, i);
             auto run = read_realization(path);
-            if (!run) throw ConfigError(path + ": missing");
+            if (!run) throw NotComputedYet(path + ": missing");
             list.push_back(std::move(*run));
         }
         return d.runs.emplace(kind, std::move(list)).first->second;
@@ -829,7 +830,7 @@ bool remainder_claims(Campaign& campaign, SceneData& d, FdrPanel& p, FigureOutpu
     try {
         campaign.runs(d, "large_plus");
         campaign.runs(d, "large_minus");
-    } catch (const ConfigError&) {
+    } catch (const NotComputedYet&) {
         if (!campaign.options().report_only) throw;
         p.panel["t_fdr_over_t_eff_large_step"] = "pending";
         return false;
@@ -1049,7 +1050,8 @@ FigureOutput fig11_from_results(const std::vector<json>& results,
     panels.push_back(
         panel("T_eff / T", "r", "T_eff / T",
               json::array({series("T_eff / T", "points", r_list, ratio, ratio_error)})));
-    if (r_list.empty()) throw ConfigError("figure 11: no restitution has complete ensembles");
+    if (r_list.empty())
+        throw NotComputedYet("figure 11: no restitution has complete ensembles");
     f.data = {{"title", "FDR for r = 0.999 ... 0.99 (g = 1e-3)"}, {"panels", panels}};
     if (!pending.empty()) {
         std::string list;
@@ -1083,7 +1085,7 @@ FigureOutput figure11(Campaign& campaign) {
                 from_file = true;
             }
             result = std::move(reduced.result);
-        } catch (const ConfigError&) {
+        } catch (const NotComputedYet&) {
             result = campaign.kept_fig11_result(r, 1e-3);
             if (!result && !campaign.options().report_only) throw;
             from_file = result.has_value();
@@ -1241,7 +1243,7 @@ std::vector<FigureOutput> reduce_figures(const CampaignOptions& options) {
         FigureOutput f;
         try {
             f = reductions[figure - 1](campaign);
-        } catch (const ConfigError& e) {
+        } catch (const NotComputedYet& e) {
             if (!options.report_only) throw;
             if (!options.quiet)
                 std::fprintf(stderr, "[reproduce] figure %d not reduced: %s\n", figure, e.what());

@@ -188,7 +188,7 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
         BaseState b;
         try {
             b = read_base_state(options.out, n.name);
-        } catch (const ConfigError&) {
+        } catch (const NotComputedYet&) {
             if (!options.report_only) throw;
             md << "- " << n.name << ": stationary state not reached yet\n";
             continue;

@@ -1,7 +1,7 @@
 // The bias of the FDR chain (reduce_fdr) over many synthetic seeds at the paper's scale, and
 // whether its errors are the spread it shows (fdr_reduction_test.cpp runs one seed of each;
 // the models are the same). Label `calibration`: minutes, not run by default. Prints what it
-// measures (tools/analyze/README.md quotes it).
+// measures.
 #include "fdr_known_answers.hpp"
 
 #include "analysis/statistics.hpp"
