@@ -87,8 +87,7 @@ class Campaign {
         for (int j = 1; j < sizes_.groups; ++j) {
             auto rung = read_realization(realization_path(options_.out, name, "rung", j));
             if (!rung)
-                throw NotComputedYet(realization_path(options_.out, name, "rung", j) +
-                                     ": missing");
+                throw NotComputedYet(realization_path(options_.out, name, "rung", j) + ": missing");
             rungs.push_back(std::move(*rung));
         }
         std::vector<double> k, kc, z;
@@ -1050,8 +1049,7 @@ FigureOutput fig11_from_results(const std::vector<json>& results,
     panels.push_back(
         panel("T_eff / T", "r", "T_eff / T",
               json::array({series("T_eff / T", "points", r_list, ratio, ratio_error)})));
-    if (r_list.empty())
-        throw NotComputedYet("figure 11: no restitution has complete ensembles");
+    if (r_list.empty()) throw NotComputedYet("figure 11: no restitution has complete ensembles");
     f.data = {{"title", "FDR for r = 0.999 ... 0.99 (g = 1e-3)"}, {"panels", panels}};
     if (!pending.empty()) {
         std::string list;
