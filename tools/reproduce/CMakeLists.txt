@@ -2,7 +2,9 @@
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(MPI COMPONENTS CXX)
 
-add_executable(reproduce reproduce.cpp plan.cpp campaign.cpp figures.cpp realization_file.cpp
+add_executable(reproduce reproduce.cpp plan.cpp campaign.cpp figures.cpp figures_master.cpp
+               figures_spectra.cpp figures_fdr.cpp fig11_results.cpp claims.cpp figure_json.cpp
+               realization_file.cpp
                run_ledger.cpp)
 target_link_libraries(reproduce PRIVATE gfdr_measure gfdr_program OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 gfdr_plot_script(reproduce ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures.py)
@@ -20,7 +22,7 @@ add_test(NAME reproduce_kept_results
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/kept_result_test.sh $<TARGET_FILE:reproduce>
           $<$<BOOL:${MPI_CXX_FOUND}>:${GFDR_MPIRUN}>)
 set_tests_properties(reproduce_kept_results PROPERTIES LABELS reproduce TIMEOUT 900)
-# The reductions and claims of figures.cpp on a kept tiny campaign (golden_data/reproduce_tiny).
+# The reductions and claims of the figures on a kept tiny campaign (golden_data/reproduce_tiny).
 add_test(NAME reproduce_reductions
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/reduction_test.sh $<TARGET_FILE:reproduce>
           ${PROJECT_SOURCE_DIR}/golden_data/reproduce_tiny)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "campaign.hpp"
+#include "claims.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -12,19 +13,6 @@
 #include <vector>
 
 namespace gfdr::reproduce {
-
-struct Claim {
-    int figure = 0;
-    std::string claim; // what the paper says
-    std::string paper; // the paper's value
-    double ours = 0.0, error = 0.0;
-    bool agree = false;
-    std::string criterion; // how agreement was decided
-};
-
-nlohmann::json to_json(const Claim& claim);
-Claim claim_from_json(const nlohmann::json& json); // as to_json wrote it (a NaN as null)
-double number_or_nan(const nlohmann::json& json);
 
 struct FigureOutput {
     int figure = 0;
