@@ -137,10 +137,20 @@ def main(argv):
         gfdr_plot.fdr_panel(a1, a2, w, l, le, r, re,
                             fluctuation_label=r"$\omega S(\omega)/2k_BT_{\rm eff}$",
                             z=z, used=used, band_range=band)
+        matched = fdr.get("lhs_window_matched")
+        if matched is not None and np.isfinite(matched).any():
+            a1.plot(w, matched, color="k", lw=0.8, ls="--",
+                    label="FDR through the response window")
+            a1.legend()
         a1.set_ylabel(r"[$\tau^2/m$]")
-        a1.set_title(f"FDR: $\\chi^2$ = {stat['chi_square']:.1f} over {stat['points']} bins, "
-                     f"p = {stat['p_value']:.3g}; $T_{{\\rm eff}}$ = "
-                     f"{summary['effective_temperature']['value']:.4g}", fontsize=10)
+        title = (f"FDR: $\\chi^2$ = {stat['chi_square']:.1f} over {stat['points']} bins, "
+                 f"p = {stat['p_value']:.3g}; $T_{{\\rm eff}}$ = "
+                 f"{summary['effective_temperature']['value']:.4g}")
+        scale = stat.get("t_fdr_over_t_eff")
+        if scale:
+            title += (f"\n$T_{{\\rm FDR}}/T_{{\\rm eff}}$ = {scale['value']:.3f} ± "
+                      f"{scale['error']:.3f} (window-matched, {stat['groups']} groups)")
+        a1.set_title(title, fontsize=10)
         a2.set_xlabel(r"$\omega$ [$\tau^{-1}$]")
         save(fig, "fdr.png")
 

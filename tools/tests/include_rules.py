@@ -26,10 +26,10 @@ LAYERS = [
 ALLOWED = {
     "engine": set(),
     "analysis": set(),
-    "run_io": {"engine", "analysis"},
+    "run_io": {"engine", "analysis", "measure"},
     "measure": {"engine", "analysis"},
     "program": {"engine"},
-    "analyze": {"engine", "analysis", "run_io", "program"},
+    "analyze": {"engine", "analysis", "run_io", "measure", "program"},
     "reproduce": {"engine", "analysis", "measure", "program"},
     "tools": {"engine", "program"},
     "verification": {"engine", "analysis", "measure", "program"},

@@ -46,11 +46,12 @@ class AnalyzeCli : public ::testing::Test {
     static void SetUpTestSuite() {
         root_ = fs::temp_directory_path() / ("gfdr_analyze_test_" + std::to_string(::getpid()));
         fs::remove_all(root_);
-        // 8 stationary runs of 4096 samples (50 relaxation times 2/μ each) and 48 step runs of
-        // 700 samples (100 before the step): small, but enough for every table and error bar.
+        // 32 stationary runs of 4096 samples (50 relaxation times 2/μ each) and 48 step runs of
+        // each sign of 700 samples (100 before the step): small, but enough for every table
+        // and error bar, and for 32 groups of the shared reduction.
         FakeSceneSpec spec;
         spec.samples = 4096;
-        for (int r = 0; r < 8; ++r) {
+        for (int r = 0; r < 32; ++r) {
             const fs::path d = root_ / "runs" / ("stationary_" + std::to_string(r));
             write_fake_run(d, spec, 11, r, false);
             stationary_.push_back(d.string());
@@ -62,6 +63,12 @@ class AnalyzeCli : public ::testing::Test {
             const fs::path d = root_ / "runs" / ("step_" + std::to_string(r));
             write_fake_run(d, step, 12, r, true);
             step_.push_back(d.string());
+        }
+        step.step_delta = -step.step_delta;
+        for (int r = 0; r < 48; ++r) {
+            const fs::path d = root_ / "runs" / ("step_minus_" + std::to_string(r));
+            write_fake_run(d, step, 13, r, true);
+            minus_.push_back(d.string());
         }
     }
     static void TearDownTestSuite() { fs::remove_all(root_); }
@@ -79,9 +86,11 @@ class AnalyzeCli : public ::testing::Test {
         return r;
     }
 
-    static std::vector<std::string> all_runs() {
+    // Stationary runs and +dg steps, and with both_signs the -dg steps too.
+    static std::vector<std::string> all_runs(bool both_signs = true) {
         std::vector<std::string> v = stationary_;
         v.insert(v.end(), step_.begin(), step_.end());
+        if (both_signs) v.insert(v.end(), minus_.begin(), minus_.end());
         return v;
     }
 
@@ -110,9 +119,11 @@ class AnalyzeCli : public ::testing::Test {
     }
 
     static inline fs::path root_;
-    static inline std::vector<std::string> stationary_, step_;
+    static inline std::vector<std::string> stationary_, step_, minus_;
 };
 
+// The generating numbers through the shared reduction (reduce_fdr: stationary runs and steps of
+// both signs).
 TEST_F(AnalyzeCli, RecoversTheGeneratingNumbers) {
     const fs::path out = root_ / "out";
     std::vector<std::string> args = all_runs();
@@ -130,6 +141,11 @@ TEST_F(AnalyzeCli, RecoversTheGeneratingNumbers) {
     EXPECT_DOUBLE_EQ(s["dimensionless"]["N_z"].get<double>(), 50.0);
     EXPECT_NEAR(s["dimensionless"]["X"].get<double>(), 0.5, 1e-12);
     EXPECT_NEAR(s["dimensionless"]["Lambda"].get<double>(), 6.2509, 1e-4);
+    // The shared reduction, with one group per stationary run (32 < 48 steps of each sign).
+    EXPECT_EQ(s["analyze"]["groups"].get<int>(), 32);
+    EXPECT_EQ(s["response"]["signs"].size(), 2u);
+    EXPECT_EQ(s["response"]["estimator"].get<std::string>().rfind("reduce_fdr", 0), 0u);
+    EXPECT_EQ(s["spectrum"]["realizations"].get<int>(), 32);
     // Statistical (|z| ≤ 3.29 each): T_eff = 1.5, c = 1 (K fluctuates by 1e-3 only), and the
     // fits recover μ̂ = 0.5, Ω̂ = 1.7 from Ŝ and, through the scaling relation, from χ̂.
     const auto check = [&](const json& ve, double truth, const std::string& what) {
@@ -137,7 +153,7 @@ TEST_F(AnalyzeCli, RecoversTheGeneratingNumbers) {
                              kZThreshold, what));
     };
     check(s["effective_temperature"], 1.5, "T_eff");
-    // Power: the fits' errors exclude an Ω̂ 10% off (T_eff is only known to ±6% from these
+    // Power: the fits' errors exclude an Ω̂ 10% off (T_eff is only known to ±3% from these
     // small runs; the FDR unit test shows the power against a 10% wrong T_eff).
     const auto excluded = [&](const json& ve, double wrong) {
         return !z_within(ve["value"].get<double>(), wrong, ve["error"].get<double>(), kZThreshold);
@@ -150,8 +166,15 @@ TEST_F(AnalyzeCli, RecoversTheGeneratingNumbers) {
     check(s["fit_response"]["mu_hat"], 0.5, "response fit mu_hat");
     check(s["fit_response"]["Omega_hat"], 1.7, "response fit Omega_hat");
     EXPECT_EQ(s["fit_response"]["method"],
-              "generalised least squares with the covariance over realizations");
+              "generalised least squares with the covariance over the delete-one-group "
+              "replicates");
+    // The FDR holds with T_eff, at the spectrum's resolution and through the response window.
     EXPECT_GE(s["fdr"]["p_value"].get<double>(), test::kFalseFailureRate) << s["fdr"].dump();
+    EXPECT_GE(s["fdr"]["window_matched"]["p_value"].get<double>(), test::kFalseFailureRate)
+        << s["fdr"].dump();
+    check(s["fdr"]["t_fdr_over_t_eff"], 1.0, "T_FDR / T_eff");
+    check(s["fdr"]["t_fdr_over_t_eff"]["plus"], 1.0, "T_FDR / T_eff from +dg");
+    check(s["fdr"]["t_fdr_over_t_eff"]["minus"], 1.0, "T_FDR / T_eff from -dg");
     EXPECT_GE(s["velocity_distribution"]["gaussian_test"]["p_value"].get<double>(),
               test::kFalseFailureRate);
     EXPECT_DOUBLE_EQ(s["response"]["lambda"].get<double>(), 1.1);
@@ -163,6 +186,7 @@ TEST_F(AnalyzeCli, RecoversTheGeneratingNumbers) {
     // Tables carry units and errors.
     const std::string fdr = read_file(out / "fdr.tsv");
     EXPECT_NE(fdr.find("lhs_err[tau^2/m]"), std::string::npos);
+    EXPECT_NE(fdr.find("kappa_err[1]"), std::string::npos);
     EXPECT_NE(read_file(out / "spectrum.tsv").find("S_err[sigma^2*tau]"), std::string::npos);
 
     // Stationary runs alone: no response or FDR tables, and the stale ones are removed.
@@ -177,11 +201,65 @@ TEST_F(AnalyzeCli, RecoversTheGeneratingNumbers) {
     EXPECT_TRUE(json::parse(read_file(out / "summary.json"))["fdr"].is_null());
 }
 
+// Steps of one sign: chi from each run by the scaling relation (no control variates, groups or
+// window-matched FDR), labelled and warned about; it too recovers the generating numbers.
+TEST_F(AnalyzeCli, OneSignHasItsOwnLabelledEstimator) {
+    const fs::path out = root_ / "out_one_sign";
+    std::vector<std::string> args = all_runs(false);
+    args.insert(args.end(), {"--out", out.string(), "--no-plots", "--segments", "4", "--quiet"});
+    const CommandResult r = run(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json s = json::parse(read_file(out / "summary.json"));
+    EXPECT_EQ(s["response"]["signs"], json::array({"+dg"}));
+    EXPECT_FALSE(s["response"]["control_variates"].get<bool>());
+    EXPECT_NE(s["warnings"].dump().find("one sign only"), std::string::npos) << s["warnings"];
+    EXPECT_TRUE(s["fdr"]["window_matched"].is_null());
+    EXPECT_TRUE(s["fdr"]["t_fdr_over_t_eff"].is_null());
+    EXPECT_DOUBLE_EQ(s["response"]["lambda"].get<double>(), 1.1);
+    const auto check = [&](const json& ve, double truth, const std::string& what) {
+        EXPECT_TRUE(z_within(ve["value"].get<double>(), truth, ve["error"].get<double>(),
+                             kZThreshold, what));
+    };
+    check(s["fit_response"]["mu_hat"], 0.5, "response fit mu_hat");
+    check(s["fit_response"]["Omega_hat"], 1.7, "response fit Omega_hat");
+    EXPECT_FALSE(z_within(s["fit_response"]["Omega_hat"]["value"].get<double>(), 1.87,
+                          s["fit_response"]["Omega_hat"]["error"].get<double>(), kZThreshold));
+    EXPECT_EQ(s["fit_response"]["method"],
+              "generalised least squares with the covariance over realizations");
+    EXPECT_GE(s["fdr"]["p_value"].get<double>(), test::kFalseFailureRate) << s["fdr"].dump();
+    // The window-matched columns are there, and nan.
+    const std::string fdr = read_file(out / "fdr.tsv");
+    EXPECT_NE(fdr.find("kappa[1]"), std::string::npos);
+}
+
+// What the shared reduction cannot take is an input error, not a silent fallback.
+TEST_F(AnalyzeCli, OptionsAndRunsTheReductionCannotTakeAreInputErrors) {
+    std::vector<std::string> args = all_runs();
+    args.insert(args.end(), {"--groups", "1"});
+    expect_input_error(args, "--groups");
+    args.back() = "33"; // more groups than the 32 stationary runs
+    expect_input_error(args, "--groups 33");
+    expect_input_error({stationary_[0], stationary_[1], "--window", "rectangular"}, "Hann");
+    std::vector<std::string> steps = step_;
+    steps.insert(steps.end(), minus_.begin(), minus_.end());
+    expect_input_error(steps, "need stationary runs");
+    // -dg steps of another |dg| are not the same protocol as the +dg ones.
+    std::vector<std::string> mixed = all_runs(false);
+    for (int i = 0; i < 2; ++i) {
+        const fs::path bad = copy_run(minus_[i], "other_dg_" + std::to_string(i));
+        json summary = json::parse(read_file(bad / "summary.json"));
+        summary["scene"]["gravity_step"]["delta"] = -0.002;
+        std::ofstream(bad / "summary.json") << summary.dump(2);
+        mixed.push_back(bad.string());
+    }
+    expect_input_error(mixed, "one protocol");
+}
+
 // The wall rates come from each stationary run's own totals (this_run), not from the totals
 // since t = 0: the fake runs carry 1000 + r wall collisions over 4095 intervals of 5 (r = 0..7).
 TEST_F(AnalyzeCli, WallRatesFromEachRunsOwnTotals) {
     const fs::path out = root_ / "out_wall";
-    std::vector<std::string> args = stationary_;
+    std::vector<std::string> args(stationary_.begin(), stationary_.begin() + 8);
     args.insert(args.end(), {"--out", out.string(), "--no-plots", "--quiet"});
     const CommandResult r = run(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -24,7 +24,7 @@ struct FakeSceneSpec {
     double sample_interval = 5.0;
     std::size_t samples = 16384;
     // Gravity step (used by write_fake_run when with_step is true).
-    double step_delta = 0.001; // Δg
+    double step_delta = 0.001; // Δg (either sign, g + Δg > 0)
     std::size_t pre_step_samples = 200;
     double kinetic_noise = 1e-3; // relative size of the K(t) fluctuation
 };

@@ -2,6 +2,7 @@
 
 #include "reference_engine/errors.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -116,6 +117,13 @@ RunDirectory read_run_directory(const std::filesystem::path& directory) {
     run.series.height = series.column("Z");
     run.series.velocity = series.column("Vz");
     run.series.kinetic_energy = series.column("K");
+    const auto has = [&](std::string_view name) {
+        return std::find(series.header.begin(), series.header.end(), name) != series.header.end();
+    };
+    if (has("Kx") && has("Kz")) {
+        run.series.kinetic_x = series.column("Kx");
+        run.series.kinetic_z = series.column("Kz");
+    }
     // Uniform spacing by sample_interval: the spectra and the step transform assume it. The
     // times carry 17 digits, so 1e-6 of an interval is a generous roundoff allowance.
     const double dt = run.scene.sample_interval;

@@ -35,6 +35,8 @@ struct RunTimeSeries {
     std::vector<double> height;         // Z, σ
     std::vector<double> velocity;       // V_z, σ/τ
     std::vector<double> kinetic_energy; // K per disk, k_B T0
+    // Its x and z parts (timeseries.tsv's Kx, Kz), empty where the table has no such columns.
+    std::vector<double> kinetic_x, kinetic_z;
 };
 
 // What summary.json's "this_run" says of the run alone (not since t = 0: a restart's run counts
@@ -56,7 +58,8 @@ struct RunDirectory {
 
 // Throws ConfigError naming the file for anything missing or malformed: absent files, JSON
 // syntax, missing or mistyped scene keys, non-positive N, L, g or sample interval, missing
-// columns, fewer than 4 rows, or rows not uniformly spaced by sample_interval.
+// columns, fewer than 4 rows, or rows not uniformly spaced by sample_interval. Kx and Kz are read
+// when the table has both.
 RunDirectory read_run_directory(const std::filesystem::path& directory);
 
 } // namespace gfdr::analysis

@@ -2,9 +2,12 @@
 
 #include "reference_engine/errors.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace gfdr::analysis {
@@ -38,10 +41,9 @@ void require_same(const json& a, const json& b, const RunDirectory& run_a,
                                 " differs");
 }
 
-void check_group(const std::vector<RunDirectory>& group, const char* name) {
+void check_group(const std::vector<RunDirectory>& group, const std::string& name) {
     if (group.size() == 1)
-        throw gfdr::ConfigError("only 1 " + std::string(name) + " run (" +
-                                group.front().path.string() +
+        throw gfdr::ConfigError("only 1 " + name + " (" + group.front().path.string() +
                                 "): need at least 2 realizations for an error bar");
     // A copied run is not a new realization: (seed, realization) must be unique in a group.
     std::set<std::pair<std::string, std::string>> seen;
@@ -51,9 +53,9 @@ void check_group(const std::vector<RunDirectory>& group, const char* name) {
         const auto id =
             std::make_pair(s.value("seed", json()).dump(), s.value("realization", json()).dump());
         if (!seen.insert(id).second)
-            throw gfdr::ConfigError(r.path.string() + ": another " + name +
-                                    " run has the same seed " + id.first + " and realization " +
-                                    id.second + " (a copied run is not a new realization)");
+            throw gfdr::ConfigError(r.path.string() + ": another " + name + " has the same seed " +
+                                    id.first + " and realization " + id.second +
+                                    " (a copied run is not a new realization)");
     }
     for (std::size_t i = 1; i < group.size(); ++i)
         require_same(without(group[0].scene.json, {"seed", "realization"}),
@@ -61,11 +63,41 @@ void check_group(const std::vector<RunDirectory>& group, const char* name) {
                      "realizations of the same scene");
 }
 
+// The scene of a step run with |dg| for dg (and no seed or realization): equal for the +dg and
+// -dg runs of one protocol.
+json unsigned_step_scene(const RunDirectory& run) {
+    json scene = without(run.scene.json, {"seed", "realization"});
+    scene["gravity_step"]["delta"] = std::fabs(run.scene.gravity_step->delta);
+    return scene;
+}
+
+// Realization order: scene.realization, then seed, then the path.
+void sort_by_realization(std::vector<RunDirectory>& group) {
+    const auto key = [](const RunDirectory& r) {
+        return std::make_tuple(r.scene.json.value("realization", json()),
+                               r.scene.json.value("seed", json()), r.path.string());
+    };
+    std::stable_sort(group.begin(), group.end(),
+                     [&](const RunDirectory& a, const RunDirectory& b) { return key(a) < key(b); });
+}
+
 } // namespace
 
 json physical_scene(const json& scene) {
     return without(scene, {"seed", "realization", "equilibration", "duration", "sample_interval",
                            "gravity_step"});
+}
+
+std::vector<const RunDirectory*> RunSet::steps() const {
+    std::vector<const RunDirectory*> out;
+    for (const auto* group : {&plus, &minus})
+        for (const RunDirectory& r : *group) out.push_back(&r);
+    return out;
+}
+
+const RunDirectory& RunSet::any() const {
+    if (!stationary.empty()) return stationary.front();
+    return plus.empty() ? minus.front() : plus.front();
 }
 
 RunSet group_runs(std::vector<RunDirectory> runs) {
@@ -78,10 +110,18 @@ RunSet group_runs(std::vector<RunDirectory> runs) {
         require_same(physical_scene(runs[0].scene.json), physical_scene(runs[i].scene.json),
                      runs[0], runs[i], "of the same physical scene");
     RunSet set;
-    for (RunDirectory& r : runs)
-        (r.scene.gravity_step ? set.step : set.stationary).push_back(std::move(r));
-    check_group(set.stationary, "stationary");
-    check_group(set.step, "gravity-step");
+    for (RunDirectory& r : runs) {
+        const auto& step = r.scene.gravity_step;
+        (!step ? set.stationary : step->delta > 0 ? set.plus : set.minus).push_back(std::move(r));
+    }
+    for (auto* group : {&set.stationary, &set.plus, &set.minus}) sort_by_realization(*group);
+    check_group(set.stationary, "stationary run");
+    check_group(set.plus, "gravity-step run with dg > 0");
+    check_group(set.minus, "gravity-step run with dg < 0");
+    if (!set.plus.empty() && !set.minus.empty())
+        require_same(unsigned_step_scene(set.plus.front()), unsigned_step_scene(set.minus.front()),
+                     set.plus.front(), set.minus.front(),
+                     "+dg and -dg steps of one protocol (equal but for the sign of dg)");
     return set;
 }
 
