@@ -131,73 +131,120 @@ nlohmann::json stationary_point(const Timed& t, int realizations, int segments,
             {"k_bar_error", t.stationary.kinetic.error}};
 }
 
-// Realizations grow at a fixed record, then the record grows at fixed realizations; each
-// stationary point gets its T_FDR from one response measurement (its cost is listed apart).
-nlohmann::json sweep(const char* name, double restitution, bool smoke) {
-    std::fprintf(stderr, "%s: equilibrating\n", name);
-    const Setup s = make_setup(restitution, smoke);
-    const std::vector<int> realization_counts =
-        smoke ? std::vector<int>{2, 4} : std::vector<int>{8, 16, 32, 64, 128};
-    const std::vector<int> segment_counts = smoke ? std::vector<int>{1} : std::vector<int>{2, 4};
-    const int base_segments = smoke ? 2 : 8, record_realizations = smoke ? 2 : 16;
-    std::vector<std::pair<std::pair<int, int>, Timed>> runs;
-    for (const int r : realization_counts) {
-        std::fprintf(stderr, "%s: %d realizations x %d segments\n", name, r, base_segments);
-        runs.push_back({{r, base_segments}, stationary_run(s, r, base_segments)});
-    }
-    for (const int segments : segment_counts) {
-        std::fprintf(stderr, "%s: %d realizations x %d segments\n", name, record_realizations,
-                     segments);
-        runs.push_back(
-            {{record_realizations, segments}, stationary_run(s, record_realizations, segments)});
-    }
-    const StationaryMeasurement& best =
-        runs[realization_counts.size() - 1].second.stationary; // the most realizations
-    const analysis::FrequencyGrid grid = band_grid(s, best.spectrum);
-    const double reference_step = 0.2;
-    const int reference_realizations = smoke ? 8 : 400;
-    std::fprintf(stderr, "%s: response, dg/g = %.2f, %d realizations per sign\n", name,
-                 reference_step, reference_realizations);
-    double reference_cpu = 0.0;
-    const ResponseMeasurement reference = response_run(s, reference_step, reference_realizations,
-                                                       grid, best.height.mean, &reference_cpu);
+// Realizations grow at a fixed record (`base_segments`), then the record grows at fixed
+// realizations (`record_realizations`).
+struct SweepSizes {
+    std::vector<int> realization_counts, segment_counts;
+    int base_segments, record_realizations;
+};
 
-    nlohmann::json out;
-    out["scene"] = {{"particles", s.scene.particles},
-                    {"width", s.scene.width},
-                    {"gravity", s.scene.gravity},
-                    {"restitution", s.scene.restitution},
-                    {"seed", s.scene.seed},
-                    {"segment_length", s.segment},
-                    {"decorrelation_time", s.decorrelation}};
+SweepSizes sweep_sizes(bool smoke) {
+    return {smoke ? std::vector<int>{2, 4} : std::vector<int>{8, 16, 32, 64, 128},
+            smoke ? std::vector<int>{1} : std::vector<int>{2, 4}, smoke ? 2 : 8, smoke ? 2 : 16};
+}
+
+// Each stationary run with its (realizations, segments).
+using SizedRuns = std::vector<std::pair<std::pair<int, int>, Timed>>;
+
+SizedRuns stationary_runs(const char* name, const Setup& s, const SweepSizes& sizes) {
+    SizedRuns runs;
+    for (const int r : sizes.realization_counts) {
+        std::fprintf(stderr, "%s: %d realizations x %d segments\n", name, r, sizes.base_segments);
+        runs.push_back({{r, sizes.base_segments}, stationary_run(s, r, sizes.base_segments)});
+    }
+    for (const int segments : sizes.segment_counts) {
+        std::fprintf(stderr, "%s: %d realizations x %d segments\n", name, sizes.record_realizations,
+                     segments);
+        runs.push_back({{sizes.record_realizations, segments},
+                        stationary_run(s, sizes.record_realizations, segments)});
+    }
+    return runs;
+}
+
+// The response every stationary point's T_FDR is fitted with.
+struct ReferenceResponse {
+    double step = 0.2;
+    int realizations = 0;
+    double cpu = 0.0;
+    ResponseMeasurement response;
+};
+
+ReferenceResponse reference_response(const char* name, const Setup& s, bool smoke,
+                                     const analysis::FrequencyGrid& grid, double height) {
+    ReferenceResponse reference;
+    reference.realizations = smoke ? 8 : 400;
+    std::fprintf(stderr, "%s: response, dg/g = %.2f, %d realizations per sign\n", name,
+                 reference.step, reference.realizations);
+    reference.response =
+        response_run(s, reference.step, reference.realizations, grid, height, &reference.cpu);
+    return reference;
+}
+
+nlohmann::json scene_json(const Setup& s) {
+    return {{"particles", s.scene.particles},
+            {"width", s.scene.width},
+            {"gravity", s.scene.gravity},
+            {"restitution", s.scene.restitution},
+            {"seed", s.scene.seed},
+            {"segment_length", s.segment},
+            {"decorrelation_time", s.decorrelation}};
+}
+
+void add_stationary_points(nlohmann::json& out, const Setup& s, const SweepSizes& sizes,
+                           const SizedRuns& runs, const ReferenceResponse& reference,
+                           const analysis::FrequencyGrid& grid) {
     for (const auto& [size, run] : runs) {
         nlohmann::json point = stationary_point(run, size.first, size.second, s.segment);
-        point["fdr"] = fdr_fit(s, run.stationary, reference, grid);
-        if (size.second == base_segments) out["by_realizations"].push_back(point);
-        if (size.first == record_realizations) out["by_record_length"].push_back(point);
+        point["fdr"] = fdr_fit(s, run.stationary, reference.response, grid);
+        if (size.second == sizes.base_segments) out["by_realizations"].push_back(point);
+        if (size.first == sizes.record_realizations) out["by_record_length"].push_back(point);
     }
-    out["reference_response"] = {{"relative_step", reference_step},
-                                 {"realizations_per_sign", reference_realizations},
-                                 {"cpu_seconds", reference_cpu}};
+}
 
-    // The response: more realizations at dg/g = 0.2, then dg/g at equal cost.
+// More realizations at the reference dg/g, ending with the reference itself.
+void add_response_by_realizations(nlohmann::json& out, const char* name, const Setup& s, bool smoke,
+                                  const StationaryMeasurement& best,
+                                  const ReferenceResponse& reference,
+                                  const analysis::FrequencyGrid& grid) {
     const std::vector<int> response_counts =
         smoke ? std::vector<int>{4} : std::vector<int>{50, 100, 200};
     for (const int r : response_counts) {
         std::fprintf(stderr, "%s: response, %d realizations per sign\n", name, r);
         double cpu = 0.0;
         const ResponseMeasurement m =
-            response_run(s, reference_step, r, grid, best.height.mean, &cpu);
+            response_run(s, reference.step, r, grid, best.height.mean, &cpu);
         nlohmann::json point = fdr_fit(s, best, m, grid);
         point["realizations_per_sign"] = r;
         point["cpu_seconds"] = cpu;
         out["response_by_realizations"].push_back(point);
     }
-    nlohmann::json reference_point = fdr_fit(s, best, reference, grid);
-    reference_point["realizations_per_sign"] = reference_realizations;
-    reference_point["cpu_seconds"] = reference_cpu;
+    nlohmann::json reference_point = fdr_fit(s, best, reference.response, grid);
+    reference_point["realizations_per_sign"] = reference.realizations;
+    reference_point["cpu_seconds"] = reference.cpu;
     out["response_by_realizations"].push_back(reference_point);
+}
 
+// The linear-response estimate's error: statistical (chi'' errors relative to the peak) and
+// the finite-step remainder, dg/g times the half-difference of the +dg and -dg estimates (the
+// first-order term the average cancels), as r1_equilibrium adds it.
+void add_response_errors(nlohmann::json& point, const ResponseMeasurement& m, double step,
+                         const analysis::FrequencyGrid& grid) {
+    double peak = 0.0, statistical = 0.0, nonlinear = 0.0;
+    for (std::size_t j = 0; j < grid.count; ++j) {
+        peak = std::max(peak, std::fabs(m.response.imag_part[j]));
+        statistical += m.response.imag_error[j];
+        nonlinear =
+            std::max(nonlinear, 0.5 * std::fabs(m.plus.imag_part[j] - m.minus.imag_part[j]));
+    }
+    statistical /= static_cast<double>(grid.count);
+    point["chi2_statistical_relative"] = statistical / peak;
+    point["chi2_first_order_relative"] = nonlinear / peak;
+    point["chi2_remainder_relative"] = step * nonlinear / peak;
+}
+
+// dg/g at equal cost (the same realizations per sign).
+void add_response_by_step(nlohmann::json& out, const char* name, const Setup& s, bool smoke,
+                          const StationaryMeasurement& best, const analysis::FrequencyGrid& grid) {
     const int equal_cost = smoke ? 4 : 200;
     for (const double step :
          smoke ? std::vector<double>{0.4} : std::vector<double>{0.05, 0.1, 0.2, 0.4}) {
@@ -206,26 +253,35 @@ nlohmann::json sweep(const char* name, double restitution, bool smoke) {
         double cpu = 0.0;
         const ResponseMeasurement m =
             response_run(s, step, equal_cost, grid, best.height.mean, &cpu);
-        // The linear-response estimate's error: statistical (chi'' errors relative to the peak)
-        // and the finite-step remainder, dg/g times the half-difference of the +dg and -dg
-        // estimates (the first-order term the average cancels), as r1_equilibrium adds it.
-        double peak = 0.0, statistical = 0.0, nonlinear = 0.0;
-        for (std::size_t j = 0; j < grid.count; ++j) {
-            peak = std::max(peak, std::fabs(m.response.imag_part[j]));
-            statistical += m.response.imag_error[j];
-            nonlinear =
-                std::max(nonlinear, 0.5 * std::fabs(m.plus.imag_part[j] - m.minus.imag_part[j]));
-        }
-        statistical /= static_cast<double>(grid.count);
         nlohmann::json point = fdr_fit(s, best, m, grid);
         point["relative_step"] = step;
         point["realizations_per_sign"] = equal_cost;
         point["cpu_seconds"] = cpu;
-        point["chi2_statistical_relative"] = statistical / peak;
-        point["chi2_first_order_relative"] = nonlinear / peak;
-        point["chi2_remainder_relative"] = step * nonlinear / peak;
+        add_response_errors(point, m, step, grid);
         out["response_by_step"].push_back(point);
     }
+}
+
+// Each stationary point gets its T_FDR from one response measurement (its cost is listed
+// apart); then the response: more realizations at dg/g = 0.2, then dg/g at equal cost.
+nlohmann::json sweep(const char* name, double restitution, bool smoke) {
+    std::fprintf(stderr, "%s: equilibrating\n", name);
+    const Setup s = make_setup(restitution, smoke);
+    const SweepSizes sizes = sweep_sizes(smoke);
+    const SizedRuns runs = stationary_runs(name, s, sizes);
+    const StationaryMeasurement& best =
+        runs[sizes.realization_counts.size() - 1].second.stationary; // the most realizations
+    const analysis::FrequencyGrid grid = band_grid(s, best.spectrum);
+    const ReferenceResponse reference = reference_response(name, s, smoke, grid, best.height.mean);
+
+    nlohmann::json out;
+    out["scene"] = scene_json(s);
+    add_stationary_points(out, s, sizes, runs, reference, grid);
+    out["reference_response"] = {{"relative_step", reference.step},
+                                 {"realizations_per_sign", reference.realizations},
+                                 {"cpu_seconds", reference.cpu}};
+    add_response_by_realizations(out, name, s, smoke, best, reference, grid);
+    add_response_by_step(out, name, s, smoke, best, grid);
     return out;
 }
 

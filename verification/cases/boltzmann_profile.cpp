@@ -10,6 +10,8 @@
 #include "verification/hard_disk_eos.hpp"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace gfdr::verify {
 namespace {
@@ -45,140 +47,226 @@ std::vector<double> mean_profile(const std::vector<std::vector<double>>& rows,
     return mean;
 }
 
-} // namespace
-
-CaseResult boltzmann_profile(const CaseOptions& options) {
-    const bool full = options.scale == Scale::full;
-    CaseResult result;
-
-    // (a) Dilute column: N_z = 0.25, area fraction at the wall ~ N_z (pi/4) m g / k_B T0 = 0.01.
-    // The decay rate m g / k_B T0 is measured between 1 and 5 scale heights (phi < 0.004) from
-    // the mean height there of the ensemble-mean profile (barometric_rate.hpp: linear in the
-    // counts, so no bias from taking logarithms of noisy bins), with a delete-one-realization
-    // jackknife error. The expectation is the same estimator applied to the hydrostatic hard-disk
-    // profile: its non-ideal correction (~2 phi) is part of the prediction, and the systematic
-    // allows 10% of that correction for the equation of state's own error.
-    const double g_dilute = 0.05, scale_height = 1.0 / g_dilute;
-    Scene dilute = profile_scene(25, 100.0, g_dilute, options.seed);
-    const int dilute_realizations = full ? 256 : 128;
-    EnsemblePlan plan{dilute, dilute_realizations, 400.0, full ? 20000.0 : 5000.0, true, 0,
-                      0.25,   options.threads};
-    const EngineState dilute_start = equilibrate(dilute, 2000.0);
-    const auto dilute_runs = run_ensemble(
-        plan, dilute_start, [&](int d, int t) { report_progress(options, "dilute column", d, t); });
-    const double window_low = 0.5 + scale_height, window_high = 0.5 + 5 * scale_height;
-    auto rate_of = [&](const std::vector<double>& density) {
-        return barometric_rate(density, dilute.profile_bin_width, window_low, window_high);
-    };
-    const std::size_t dilute_bins =
-        static_cast<std::size_t>(6 * scale_height / dilute.profile_bin_width);
-    const auto dilute_rows = bin_densities(dilute_runs, dilute_bins);
-    std::vector<double> replicates;
-    for (std::size_t left_out = 0; left_out < dilute_rows.size(); ++left_out)
-        replicates.push_back(rate_of(mean_profile(dilute_rows, left_out)));
-    const double inverse_length = rate_of(mean_profile(dilute_rows, dilute_rows.size()));
-    const double inverse_length_error = std::sqrt(analysis::jackknife_variance(replicates));
+// Bin edges 0, width, ..., bins * width.
+std::vector<double> bin_edges(std::size_t bins, double width) {
     std::vector<double> edges;
-    for (std::size_t b = 0; b <= dilute_bins; ++b) edges.push_back(b * dilute.profile_bin_width);
-    auto hydrostatic_rate = [&](double temperature, bool ideal) {
-        return rate_of(hydrostatic_bin_density(dilute.particles / dilute.width, temperature,
-                                               g_dilute, edges, ideal));
-    };
-    const double expected = hydrostatic_rate(1.0, false);
-    const double systematic = 0.1 * std::fabs(expected - hydrostatic_rate(1.0, true));
+    for (std::size_t b = 0; b <= bins; ++b) edges.push_back(b * width);
+    return edges;
+}
 
-    const int dof = dilute_realizations - 1;
+// Bin b's mean density over realizations, with its error.
+MeanError bin_mean(const std::vector<std::vector<double>>& rows, std::size_t b) {
+    std::vector<double> column;
+    for (const auto& row : rows) column.push_back(row[b]);
+    return mean_error(column);
+}
+
+std::vector<Realization> run_profile_ensemble(const EnsemblePlan& plan, double equilibration,
+                                              const std::string& stage,
+                                              const CaseOptions& options) {
+    const EngineState start = equilibrate(plan.scene, equilibration);
+    return run_ensemble(plan, start, [&](int d, int t) { report_progress(options, stage, d, t); });
+}
+
+// (a) Dilute column: N_z = 0.25, area fraction at the wall ~ N_z (pi/4) m g / k_B T0 = 0.01.
+constexpr double dilute_gravity = 0.05, dilute_scale_height = 1.0 / dilute_gravity;
+
+struct DiluteColumn {
+    Scene scene;
+    int realizations = 0;
+    std::vector<Realization> runs;
+    std::size_t bins = 0;                       // up to 6 scale heights
+    std::vector<std::vector<double>> densities; // [realization][bin]
+    std::vector<double> edges;
+};
+
+DiluteColumn run_dilute_column(const CaseOptions& options) {
+    const bool full = options.scale == Scale::full;
+    DiluteColumn column;
+    column.scene = profile_scene(25, 100.0, dilute_gravity, options.seed);
+    column.realizations = full ? 256 : 128;
+    const EnsemblePlan plan{
+        column.scene, column.realizations, 400.0, full ? 20000.0 : 5000.0, true, 0,
+        0.25,         options.threads};
+    column.runs = run_profile_ensemble(plan, 2000.0, "dilute column", options);
+    column.bins =
+        static_cast<std::size_t>(6 * dilute_scale_height / column.scene.profile_bin_width);
+    column.densities = bin_densities(column.runs, column.bins);
+    column.edges = bin_edges(column.bins, column.scene.profile_bin_width);
+    return column;
+}
+
+// The decay rate m g / k_B T0 is measured between 1 and 5 scale heights (phi < 0.004) from the
+// mean height there of a profile (barometric_rate.hpp: linear in the counts, so no bias from
+// taking logarithms of noisy bins).
+double dilute_rate(const std::vector<double>& density, double bin_width) {
+    const double window_low = 0.5 + dilute_scale_height,
+                 window_high = 0.5 + 5 * dilute_scale_height;
+    return barometric_rate(density, bin_width, window_low, window_high);
+}
+
+// The same estimator applied to the hydrostatic profile of the dilute column at `temperature`.
+double hydrostatic_rate(const DiluteColumn& column, double temperature, bool ideal) {
+    const Scene& scene = column.scene;
+    return dilute_rate(hydrostatic_bin_density(scene.particles / scene.width, temperature,
+                                               dilute_gravity, column.edges, ideal),
+                       scene.profile_bin_width);
+}
+
+// The rate of the ensemble-mean profile, with a delete-one-realization jackknife error. The
+// expectation is the rate of the hydrostatic hard-disk profile: its non-ideal correction
+// (~2 phi) is part of the prediction, and the systematic allows 10% of that correction for the
+// equation of state's own error.
+struct DiluteRate {
+    double measured = 0.0, error = 0.0, expected = 0.0, systematic = 0.0;
+};
+
+DiluteRate measure_dilute_rate(const DiluteColumn& column) {
+    const double bin_width = column.scene.profile_bin_width;
+    const auto& rows = column.densities;
+    std::vector<double> replicates;
+    for (std::size_t left_out = 0; left_out < rows.size(); ++left_out)
+        replicates.push_back(dilute_rate(mean_profile(rows, left_out), bin_width));
+    DiluteRate rate;
+    rate.measured = dilute_rate(mean_profile(rows, rows.size()), bin_width);
+    rate.error = std::sqrt(analysis::jackknife_variance(replicates));
+    rate.expected = hydrostatic_rate(column, 1.0, false);
+    rate.systematic = 0.1 * std::fabs(rate.expected - hydrostatic_rate(column, 1.0, true));
+    return rate;
+}
+
+void add_dilute_checks(CaseResult& result, const DiluteColumn& column, const DiluteRate& rate) {
+    const int dof = column.realizations - 1;
     const double threshold = z_threshold(case_false_failure_rate / 2, 1, dof);
     result.checks.push_back({"dilute: barometric m g / k_B T0 from the mean height [1/sigma]",
-                             inverse_length, inverse_length_error, expected, systematic, threshold,
+                             rate.measured, rate.error, rate.expected, rate.systematic, threshold,
                              false,
                              "1 to 5 scale heights; expectation: the same estimator on the "
                              "hydrostatic hard-disk profile; jackknife over " +
-                                 std::to_string(dilute_realizations) + " realizations"});
-    result.checks.push_back({"POWER dilute: same rate against T = 0.95 T0", inverse_length,
-                             inverse_length_error, hydrostatic_rate(0.95, false), systematic,
+                                 std::to_string(column.realizations) + " realizations"});
+    result.checks.push_back({"POWER dilute: same rate against T = 0.95 T0", rate.measured,
+                             rate.error, hydrostatic_rate(column, 0.95, false), rate.systematic,
                              threshold, true, "a 5% wrong temperature must fail"});
+}
 
-    // (b) Denser column: N_z = 20 at g = 0.02: area fraction ~0.3 at the wall.
-    const double g_dense = 0.02;
-    Scene dense = profile_scene(400, 20.0, g_dense, options.seed + 1);
-    const int dense_realizations = full ? 96 : 24;
-    EnsemblePlan dense_plan{dense, dense_realizations, 1500.0, full ? 8000.0 : 2000.0, true, 0,
-                            0.25,  options.threads};
-    const EngineState dense_start = equilibrate(dense, 4000.0);
-    const auto dense_runs = run_ensemble(dense_plan, dense_start, [&](int d, int t) {
-        report_progress(options, "dense column", d, t);
-    });
-    // Bins from 4 sigma up to where the density has fallen to 2% of its wall value: near the
-    // wall the fluid is layered (the contact theorem makes the contact density p/k_B T, not the
-    // bulk one) and the local-density approximation does not apply.
-    const std::size_t dense_bins =
-        static_cast<std::size_t>(5.0 / g_dense / dense.profile_bin_width);
-    const auto densities = bin_densities(dense_runs, dense_bins);
-    std::vector<double> dense_edges;
-    for (std::size_t b = 0; b <= dense_bins; ++b)
-        dense_edges.push_back(b * dense.profile_bin_width);
-    const auto predicted =
-        hydrostatic_bin_density(dense.particles / dense.width, 1.0, g_dense, dense_edges);
-    const auto predicted_cold =
-        hydrostatic_bin_density(dense.particles / dense.width, 0.95, g_dense, dense_edges);
-    const auto predicted_ideal =
-        hydrostatic_bin_density(dense.particles / dense.width, 1.0, g_dense, dense_edges, true);
-    Table table{"dense_profile",
-                {"z_sigma", "density_measured", "density_error", "density_hydrostatic_henderson",
-                 "density_ideal_barometric", "z_score"},
+Table dilute_profile_table(const DiluteColumn& column) {
+    Table table{"dilute_profile",
+                {"z_sigma", "density_measured", "density_error", "density_barometric"},
                 {},
-                "number density [1/sigma^2] of the N_z = 20 column at g = 0.02, r = 1; " +
-                    std::to_string(dense_realizations) + " realizations"};
-    std::vector<double> z_scores, z_cold, z_ideal;
-    for (std::size_t b = 0; b < dense_bins; ++b) {
-        std::vector<double> column;
-        for (const auto& row : densities) column.push_back(row[b]);
-        const MeanError m = mean_error(column);
-        const double z = (b + 0.5) * dense.profile_bin_width;
-        const double zscore = (m.mean - predicted[b]) / m.error;
-        table.rows.push_back({z, m.mean, m.error, predicted[b], predicted_ideal[b], zscore});
-        if (z < 4.0 || predicted[b] < 0.02 * predicted[0] || m.error <= 0) continue;
-        z_scores.push_back(zscore);
-        z_cold.push_back((m.mean - predicted_cold[b]) / m.error);
-        z_ideal.push_back((m.mean - predicted_ideal[b]) / m.error);
+                "number density [1/sigma^2] of the N_z = 0.25 column at g = 0.05, r = 1"};
+    const Scene& scene = column.scene;
+    const auto ideal = hydrostatic_bin_density(scene.particles / scene.width, 1.0, dilute_gravity,
+                                               column.edges, true);
+    for (std::size_t b = 0; b < column.bins; ++b) {
+        const MeanError m = bin_mean(column.densities, b);
+        table.rows.push_back({(b + 0.5) * scene.profile_bin_width, m.mean, m.error, ideal[b]});
     }
-    result.tables.push_back(table);
+    return table;
+}
+
+// (b) Denser column: N_z = 20 at g = 0.02: area fraction ~0.3 at the wall.
+constexpr double dense_gravity = 0.02;
+
+struct DenseColumn {
+    Scene scene;
+    int realizations = 0;
+    std::vector<Realization> runs;
+};
+
+DenseColumn run_dense_column(const CaseOptions& options) {
+    const bool full = options.scale == Scale::full;
+    DenseColumn column;
+    column.scene = profile_scene(400, 20.0, dense_gravity, options.seed + 1);
+    column.realizations = full ? 96 : 24;
+    const EnsemblePlan plan{
+        column.scene, column.realizations, 1500.0, full ? 8000.0 : 2000.0, true, 0,
+        0.25,         options.threads};
+    column.runs = run_profile_ensemble(plan, 4000.0, "dense column", options);
+    return column;
+}
+
+// The measured profile against the hydrostatic ones, and the z-scores of the bins compared.
+struct DenseComparison {
+    Table table;
+    std::vector<double> z_henderson, z_cold, z_ideal;
+};
+
+// Bins from 4 sigma up to where the density has fallen to 2% of its wall value: near the wall
+// the fluid is layered (the contact theorem makes the contact density p/k_B T, not the bulk
+// one) and the local-density approximation does not apply.
+DenseComparison compare_dense_profile(const DenseColumn& column) {
+    const Scene& scene = column.scene;
+    const std::size_t bins =
+        static_cast<std::size_t>(5.0 / dense_gravity / scene.profile_bin_width);
+    const auto densities = bin_densities(column.runs, bins);
+    const std::vector<double> edges = bin_edges(bins, scene.profile_bin_width);
+    const double disks_per_width = scene.particles / scene.width;
+    const auto predicted = hydrostatic_bin_density(disks_per_width, 1.0, dense_gravity, edges);
+    const auto predicted_cold =
+        hydrostatic_bin_density(disks_per_width, 0.95, dense_gravity, edges);
+    const auto predicted_ideal =
+        hydrostatic_bin_density(disks_per_width, 1.0, dense_gravity, edges, true);
+    DenseComparison out{{"dense_profile",
+                         {"z_sigma", "density_measured", "density_error",
+                          "density_hydrostatic_henderson", "density_ideal_barometric", "z_score"},
+                         {},
+                         "number density [1/sigma^2] of the N_z = 20 column at g = 0.02, r = 1; " +
+                             std::to_string(column.realizations) + " realizations"},
+                        {},
+                        {},
+                        {}};
+    for (std::size_t b = 0; b < bins; ++b) {
+        const MeanError m = bin_mean(densities, b);
+        const double z = (b + 0.5) * scene.profile_bin_width;
+        const double zscore = (m.mean - predicted[b]) / m.error;
+        out.table.rows.push_back({z, m.mean, m.error, predicted[b], predicted_ideal[b], zscore});
+        if (z < 4.0 || predicted[b] < 0.02 * predicted[0] || m.error <= 0) continue;
+        out.z_henderson.push_back(zscore);
+        out.z_cold.push_back((m.mean - predicted_cold[b]) / m.error);
+        out.z_ideal.push_back((m.mean - predicted_ideal[b]) / m.error);
+    }
+    return out;
+}
+
+void add_dense_checks(CaseResult& result, const DenseComparison& comparison, int realizations) {
     // The case's false-failure budget is split between the dilute and the dense comparison.
     const double rate = case_false_failure_rate / 2;
-    const int dense_dof = dense_realizations - 1;
+    const int dof = realizations - 1;
     result.checks.push_back(
-        worst_z_check("dense: n(z) vs hydrostatic (Henderson EOS), z >= 4 sigma", z_scores,
-                      dense_dof, rate, false));
-    result.checks.push_back(
-        worst_z_check("POWER dense: n(z) vs ideal-gas barometric", z_ideal, dense_dof, rate, true));
-    result.checks.push_back(worst_z_check("POWER dense: n(z) vs hydrostatic at T = 0.95 T0", z_cold,
-                                          dense_dof, rate, true));
+        worst_z_check("dense: n(z) vs hydrostatic (Henderson EOS), z >= 4 sigma",
+                      comparison.z_henderson, dof, rate, false));
+    result.checks.push_back(worst_z_check("POWER dense: n(z) vs ideal-gas barometric",
+                                          comparison.z_ideal, dof, rate, true));
+    result.checks.push_back(worst_z_check("POWER dense: n(z) vs hydrostatic at T = 0.95 T0",
+                                          comparison.z_cold, dof, rate, true));
+}
 
-    Table dilute_table{"dilute_profile",
-                       {"z_sigma", "density_measured", "density_error", "density_barometric"},
-                       {},
-                       "number density [1/sigma^2] of the N_z = 0.25 column at g = 0.05, r = 1"};
-    const auto ideal =
-        hydrostatic_bin_density(dilute.particles / dilute.width, 1.0, g_dilute, edges, true);
-    for (std::size_t b = 0; b < dilute_bins; ++b) {
-        std::vector<double> column;
-        for (const auto& row : dilute_rows) column.push_back(row[b]);
-        const MeanError m = mean_error(column);
-        dilute_table.rows.push_back(
-            {(b + 0.5) * dilute.profile_bin_width, m.mean, m.error, ideal[b]});
-    }
-    result.tables.push_back(dilute_table);
+void add_notes(CaseResult& result, const DiluteRate& rate) {
     result.notes.push_back("dilute rate: hard-disk hydrostatic expectation " +
-                           std::to_string(expected) +
-                           " / sigma (ideal gas: " + std::to_string(g_dilute) + "); systematic " +
-                           std::to_string(systematic) + " / sigma");
+                           std::to_string(rate.expected) +
+                           " / sigma (ideal gas: " + std::to_string(dilute_gravity) +
+                           "); systematic " + std::to_string(rate.systematic) + " / sigma");
     result.notes.push_back(
         "dense column: bins below 4 sigma (wall layering) and above the 2% density level excluded; "
         "Henderson EOS accurate to a few 0.1% at phi < 0.35 (its effect on the profile is below "
         "the statistical error)");
-    for (const auto* ensemble : {&dilute_runs, &dense_runs})
-        for (const Realization& r : *ensemble)
+}
+
+} // namespace
+
+CaseResult boltzmann_profile(const CaseOptions& options) {
+    CaseResult result;
+    const DiluteColumn dilute = run_dilute_column(options);
+    const DiluteRate rate = measure_dilute_rate(dilute);
+    add_dilute_checks(result, dilute, rate);
+    const DenseColumn dense = run_dense_column(options);
+    const DenseComparison dense_profile = compare_dense_profile(dense);
+    result.tables.push_back(dense_profile.table);
+    add_dense_checks(result, dense_profile, dense.realizations);
+    result.tables.push_back(dilute_profile_table(dilute));
+    add_notes(result, rate);
+    for (const auto* runs : {&dilute.runs, &dense.runs})
+        for (const Realization& r : *runs)
             result.events += static_cast<double>(r.counts_end.events);
     return result;
 }

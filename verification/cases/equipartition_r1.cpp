@@ -53,11 +53,7 @@ std::vector<std::size_t> tested_height_bins(const Scene& scene, std::size_t samp
     return bins;
 }
 
-// Height bins without at least `min_count` disk-samples in every realization are left out.
-Measured measure(const std::vector<Realization>& runs, int particles, double expected_vx2,
-                 double expected_vz2, double bin_width, const std::vector<std::size_t>& bins,
-                 double min_count, int velocity_bins, double velocity_bin_width) {
-    Measured m;
+void measure_energies(Measured& m, const std::vector<Realization>& runs, int particles) {
     std::vector<double> kinetic, com;
     for (const Realization& r : runs) {
         double k = 0, v2 = 0;
@@ -70,6 +66,12 @@ Measured measure(const std::vector<Realization>& runs, int particles, double exp
     }
     m.kinetic = mean_error(kinetic);
     m.com = mean_error(com);
+}
+
+// Height bins without at least `min_count` disk-samples in every realization are left out.
+void measure_heights(Measured& m, const std::vector<Realization>& runs, double expected_vx2,
+                     double expected_vz2, double bin_width, const std::vector<std::size_t>& bins,
+                     double min_count) {
     for (const std::size_t b : bins) {
         std::vector<double> vx2, vz2;
         bool enough = true;
@@ -87,6 +89,10 @@ Measured measure(const std::vector<Realization>& runs, int particles, double exp
         m.heights.rows.push_back(
             {(b + 0.5) * bin_width, x.mean, x.error, z.mean, z.error, expected_vx2, expected_vz2});
     }
+}
+
+void measure_velocities(Measured& m, const std::vector<Realization>& runs, double expected_vx2,
+                        double expected_vz2, int velocity_bins, double velocity_bin_width) {
     for (int b = 0; b < velocity_bins; ++b) {
         const double low = (b - 0.5 * velocity_bins) * velocity_bin_width,
                      high = low + velocity_bin_width;
@@ -110,55 +116,53 @@ Measured measure(const std::vector<Realization>& runs, int particles, double exp
              z.mean / velocity_bin_width, z.error / velocity_bin_width,
              gaussian_bin_probability(low, high, 1.0) / velocity_bin_width});
     }
+}
+
+// The column's N, the r = 1 expectations of <m v^2> per component [k_B T0], and the velocity
+// histograms' bins [(k_B T0/m)^1/2].
+constexpr int column_disks = 200;
+constexpr double r1_m_vx2 = 1.0 - 1.0 / column_disks, r1_m_vz2 = 1.0;
+constexpr int histogram_bins = 40;
+constexpr double histogram_bin_width = 0.25;
+
+Measured measure(const std::vector<Realization>& runs, double bin_width,
+                 const std::vector<std::size_t>& bins, double min_count) {
+    Measured m;
+    measure_energies(m, runs, column_disks);
+    measure_heights(m, runs, r1_m_vx2, r1_m_vz2, bin_width, bins, min_count);
+    measure_velocities(m, runs, r1_m_vx2, r1_m_vz2, histogram_bins, histogram_bin_width);
     return m;
 }
 
-} // namespace
+std::vector<Realization> run_column(const EnsemblePlan& plan, const char* label,
+                                    const CaseOptions& options) {
+    return run_ensemble(plan, equilibrate(plan.scene, 3000.0),
+                        [&](int d, int t) { report_progress(options, label, d, t); });
+}
 
-CaseResult equipartition_r1(const CaseOptions& options) {
-    const bool full = options.scale == Scale::full;
-    CaseResult result;
-    // N_z = 10 at g = 0.05: area fraction ~0.3 near the wall, scale height 20.
-    const int n = 200;
-    const Scene scene = column_scene("equipartition_r1", n, 20.0, 0.05, 1.0, options.seed);
-    // Quick: enough realizations that K resolves a 2% error of the temperature (the power
-    // check at 0.98 T0 below) with the design margin.
-    const int realizations = full ? 96 : 64;
-    const int velocity_bins = 40;
-    const double velocity_bin_width = 0.25;
-    EnsemblePlan plan{
-        scene,         realizations,       500.0,          full ? 16000.0 : 4000.0, true,
-        velocity_bins, velocity_bin_width, options.threads};
-    const auto runs = run_ensemble(plan, equilibrate(scene, 3000.0), [&](int d, int t) {
-        report_progress(options, "r = 1 column", d, t);
-    });
-    const double vx2 = 1.0 - 1.0 / n, vz2 = 1.0;
-    // Every realization records the same number of samples, and the profile with each.
-    const std::vector<std::size_t> bins = tested_height_bins(scene, runs[0].samples.size());
-    const Measured m = measure(runs, n, vx2, vz2, scene.profile_bin_width, bins, 1.0, velocity_bins,
-                               velocity_bin_width);
-    if (m.heights.rows.size() != bins.size())
-        throw std::runtime_error("equipartition_r1: a tested height bin is empty in some "
-                                 "realization (the hydrostatic expectation is >= 1000 samples)");
-
-    // The power runs: the same column at r = 0.98, judged against the r = 1 expectations.
-    Scene inelastic = scene;
+// The same column at r = 0.98, judged against the r = 1 expectations.
+EnsemblePlan power_plan_of(const EnsemblePlan& plan, bool full) {
+    Scene inelastic = plan.scene;
     inelastic.restitution = 0.98;
     inelastic.source = "<equipartition_r1 power: r = 0.98>";
     EnsemblePlan power_plan = plan;
     power_plan.scene = inelastic;
     power_plan.realizations = full ? 32 : 12;
-    const auto power_runs =
-        run_ensemble(power_plan, equilibrate(inelastic, 3000.0),
-                     [&](int d, int t) { report_progress(options, "r = 0.98 column", d, t); });
-    // The colder r = 0.98 column is lower: its bins with too few samples are left out.
-    const Measured p = measure(power_runs, n, vx2, vz2, scene.profile_bin_width, bins, 200.0,
-                               velocity_bins, velocity_bin_width);
+    return power_plan;
+}
 
-    // Budget: 5 comparisons share the case's false-failure rate.
-    const double rate = case_false_failure_rate / 5;
-    const int dof = realizations - 1, power_dof = power_plan.realizations - 1;
-    const double t1 = z_threshold(rate, 1, dof), tp = z_threshold(rate, 1, power_dof);
+std::vector<double> joined(const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<double> both = a;
+    both.insert(both.end(), b.begin(), b.end());
+    return both;
+}
+
+// Budget: 5 comparisons share the case's false-failure rate.
+constexpr double comparison_rate = case_false_failure_rate / 5;
+
+void add_equilibrium_checks(CaseResult& result, const Measured& m, int dof) {
+    const int n = column_disks;
+    const double rate = comparison_rate, t1 = z_threshold(rate, 1, dof);
     result.checks.push_back({"K per disk [k_B T0] = 1 - 1/(2N)", m.kinetic.mean, m.kinetic.error,
                              1.0 - 0.5 / n, 0.0, t1, false,
                              "time average per realization; error over realizations"});
@@ -168,10 +172,15 @@ CaseResult equipartition_r1(const CaseOptions& options) {
                                           m.vx2_z, dof, rate, false));
     result.checks.push_back(
         worst_z_check("<m vz^2>(z) = k_B T0, every height bin", m.vz2_z, dof, rate, false));
-    std::vector<double> hist = m.vx_hist_z;
-    hist.insert(hist.end(), m.vz_hist_z.begin(), m.vz_hist_z.end());
-    result.checks.push_back(
-        worst_z_check("Maxwellian P(vx), P(vz): every velocity bin", hist, dof, rate, false));
+    result.checks.push_back(worst_z_check("Maxwellian P(vx), P(vz): every velocity bin",
+                                          joined(m.vx_hist_z, m.vz_hist_z), dof, rate, false));
+}
+
+void add_power_checks(CaseResult& result, const Measured& m, int dof, const Measured& p,
+                      int power_dof) {
+    const int n = column_disks;
+    const double rate = comparison_rate;
+    const double t1 = z_threshold(rate, 1, dof), tp = z_threshold(rate, 1, power_dof);
     // The r = 1 data against a 2% colder column: the resolution of the K check itself.
     const double cold = 0.98;
     result.checks.push_back({"POWER K = 0.98 (1 - 1/(2N)) k_B T0 on the r = 1 data", m.kinetic.mean,
@@ -182,21 +191,55 @@ CaseResult equipartition_r1(const CaseOptions& options) {
                              "the r = 1 expectation applied to r = 0.98 must fail"});
     result.checks.push_back(worst_z_check("POWER r = 0.98 column: <m vz^2>(z) = k_B T0", p.vz2_z,
                                           power_dof, rate, true));
-    std::vector<double> power_hist = p.vx_hist_z;
-    power_hist.insert(power_hist.end(), p.vz_hist_z.begin(), p.vz_hist_z.end());
-    result.checks.push_back(worst_z_check("POWER r = 0.98 column: Maxwellian at T0", power_hist,
-                                          power_dof, rate, true));
-    result.tables.push_back(m.heights);
-    result.tables.push_back(m.velocities);
+    result.checks.push_back(worst_z_check("POWER r = 0.98 column: Maxwellian at T0",
+                                          joined(p.vx_hist_z, p.vz_hist_z), power_dof, rate, true));
+}
+
+void add_notes(CaseResult& result, std::size_t tested_bins) {
     result.notes.push_back(
         "the exactly conserved total x-momentum (zero) lowers <m vx^2> by the factor 1 - 1/N = " +
-        std::to_string(vx2) + ": included in the expectation");
+        std::to_string(r1_m_vx2) + ": included in the expectation");
     result.notes.push_back(
         "height bins tested: those where the hydrostatic profile at T0 expects >= 1000 "
         "disk-samples per realization (fixed before the run: " +
-        std::to_string(bins.size()) +
+        std::to_string(tested_bins) +
         " bins); the power runs' bins need >= 200 in every "
         "realization; velocity bins with Maxwellian probability > 1e-4");
+}
+
+} // namespace
+
+CaseResult equipartition_r1(const CaseOptions& options) {
+    const bool full = options.scale == Scale::full;
+    CaseResult result;
+    // N_z = 10 at g = 0.05: area fraction ~0.3 near the wall, scale height 20.
+    const Scene scene =
+        column_scene("equipartition_r1", column_disks, 20.0, 0.05, 1.0, options.seed);
+    // Quick: enough realizations that K resolves a 2% error of the temperature (the power
+    // check at 0.98 T0 below) with the design margin.
+    const int realizations = full ? 96 : 64;
+    const EnsemblePlan plan{
+        scene,          realizations,        500.0,          full ? 16000.0 : 4000.0, true,
+        histogram_bins, histogram_bin_width, options.threads};
+    const auto runs = run_column(plan, "r = 1 column", options);
+    // Every realization records the same number of samples, and the profile with each.
+    const std::vector<std::size_t> bins = tested_height_bins(scene, runs[0].samples.size());
+    const Measured m = measure(runs, scene.profile_bin_width, bins, 1.0);
+    if (m.heights.rows.size() != bins.size())
+        throw std::runtime_error("equipartition_r1: a tested height bin is empty in some "
+                                 "realization (the hydrostatic expectation is >= 1000 samples)");
+
+    const EnsemblePlan power_plan = power_plan_of(plan, full);
+    const auto power_runs = run_column(power_plan, "r = 0.98 column", options);
+    // The colder r = 0.98 column is lower: its bins with too few samples are left out.
+    const Measured p = measure(power_runs, scene.profile_bin_width, bins, 200.0);
+
+    const int dof = realizations - 1, power_dof = power_plan.realizations - 1;
+    add_equilibrium_checks(result, m, dof);
+    add_power_checks(result, m, dof, p, power_dof);
+    result.tables.push_back(m.heights);
+    result.tables.push_back(m.velocities);
+    add_notes(result, bins.size());
     for (const auto* ensemble : {&runs, &power_runs})
         for (const Realization& r : *ensemble)
             result.events += static_cast<double>(r.counts_end.events);

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -147,6 +148,14 @@ std::vector<Check> amplitude_checks(const std::vector<Ensemble>& ensembles, doub
     return checks;
 }
 
+// The case's sizes: stationary realizations and Hann segments per realization, and gravity-step
+// realizations per sign, for each g.
+struct Sizes {
+    int realizations, segments, response_realizations;
+};
+
+// One g's measurement scaled as the paper does: S_hat(omega_hat) and chi_hat(omega_hat), and the
+// power checks' versions of them normalised with the g = 0.01 scales instead (chi_raw, s_raw).
 struct Scaled {
     double gravity = 0.0, c = 0.0;
     std::vector<double> response_omega_hat, chi_real, chi_real_error, chi_imag, chi_imag_error,
@@ -155,88 +164,163 @@ struct Scaled {
     MeanError kinetic, height, com;
 };
 
-} // namespace
+// c/g with c = (2 K/m)^1/2 at K = k_B T0, known before any measurement: it sets each g's
+// sampling interval, records and response band.
+double nominal_c_over_g(double gravity) {
+    return std::sqrt(2.0) / gravity;
+}
 
-CaseResult scaling_collapse_g(const CaseOptions& options) {
-    const bool full = options.scale == Scale::full;
-    CaseResult result;
+Scene gravity_scene(double gravity, std::uint64_t seed) {
     // r = 1 and N_z = 2: area fraction at the wall ~ N_z (pi/4) m g sigma / k_B T0 <= 0.03.
-    const std::vector<double> gravities = {0.005, 0.01, 0.02};
-    const int realizations = full ? 160 : 24;
-    const int segments = full ? 8 : 4;
-    std::vector<Scaled> scaled;
+    Scene scene = column_scene("scaling_collapse_g", 200, 100.0, gravity, 1.0, seed + 11);
+    // The same grid in omega_hat for every g.
+    scene.sample_interval = nominal_c_over_g(gravity) / 28.0;
+    scene.profile_bin_width = 1.0;
+    return scene;
+}
+
+// S_hat = S / [4 (c/g)^3 K_COMz/M] at omega_hat = omega c/g on the reliable bins, with the
+// measured c; s_raw normalised with the g = 0.01 scales for every g (the power check).
+Scaled scaled_stationary(double gravity, int particles, const StationaryMeasurement& m) {
+    Scaled s;
+    s.gravity = gravity;
+    s.kinetic = m.kinetic;
+    s.height = m.height;
+    s.com = m.temperature;
+    s.c = std::sqrt(2.0 * m.kinetic.mean);
+    const double c_over_g = s.c / gravity;
+    const double k_com = 0.5 * m.temperature.mean; // K_COMz / M... K_COMz = M <V^2>/2; /M below
+    const double normalisation = 4.0 * c_over_g * c_over_g * c_over_g * k_com / particles;
+    const double fixed = 4.0 * std::pow(std::sqrt(2.0) / 0.01, 3) * 0.5 / particles;
+    for (std::size_t k = m.spectrum.first_reliable_bin; k < m.spectrum.power.size(); ++k) {
+        s.omega_hat.push_back(m.spectrum.angular_frequency[k] * c_over_g);
+        s.s_hat.push_back(m.spectrum.power[k] / normalisation);
+        s.s_hat_error.push_back(m.spectrum.standard_error[k] / normalisation);
+        s.s_raw.push_back(m.spectrum.power[k] / fixed);
+        s.s_raw_error.push_back(m.spectrum.standard_error[k] / fixed);
+    }
+    return s;
+}
+
+// The response's frequencies: the spectrum's reliable bins up to omega_hat = 6 (nominal c/g).
+analysis::FrequencyGrid response_grid(const StationaryMeasurement& m, double c_over_g_nominal) {
+    analysis::FrequencyGrid grid{m.spectrum.frequency_resolution(), m.spectrum.first_reliable_bin,
+                                 0};
+    while (grid.omega(grid.count) * c_over_g_nominal <= 6.0) ++grid.count;
+    return grid;
+}
+
+// chi_hat = chi M g^2/c^2 at omega_hat = omega c/g (the paper's Eqs. scaledchi); chi_raw scaled
+// with g = 0.01, c^2 = 2 for every g (the power check).
+void add_scaled_response(Scaled& s, const analysis::FrequencyGrid& grid,
+                         const ResponseMeasurement& measured, int particles) {
+    const double c_over_g = s.c / s.gravity;
+    const double chi_scale = particles * s.gravity * s.gravity / (s.c * s.c);
+    const double chi_fixed = particles * 0.01 * 0.01 / 2.0;
+    const auto& chi = measured.response;
+    for (std::size_t j = 0; j < grid.count; ++j) {
+        s.response_omega_hat.push_back(grid.omega(j) * c_over_g);
+        s.chi_real.push_back(chi.real_part[j] * chi_scale);
+        s.chi_real_error.push_back(chi.real_error[j] * chi_scale);
+        s.chi_imag.push_back(chi.imag_part[j] * chi_scale);
+        s.chi_imag_error.push_back(chi.imag_error[j] * chi_scale);
+        s.chi_raw.push_back(chi.imag_part[j] * chi_fixed);
+        s.chi_raw_error.push_back(chi.imag_error[j] * chi_fixed);
+    }
+}
+
+struct Measurements {
     std::vector<Ensemble> ensembles;
+    std::vector<Scaled> scaled;
+};
+
+// Each g in turn: the stationary record, then the response from gravity steps dg/g = +-0.2
+// (averaged: no first-order term), from the same equilibrated state. Adds their events.
+Measurements measure_gravities(const std::vector<double>& gravities, const Sizes& sizes,
+                               const CaseOptions& options, double& events) {
+    Measurements out;
     for (const double g : gravities) {
-        Scene scene = column_scene("scaling_collapse_g", 200, 100.0, g, 1.0, options.seed + 11);
-        const double c_over_g_nominal = std::sqrt(2.0) / g;
-        scene.sample_interval = c_over_g_nominal / 28.0; // the same grid in omega_hat for every g
-        scene.profile_bin_width = 1.0;
+        const Scene scene = gravity_scene(g, options.seed);
+        const double c_over_g_nominal = nominal_c_over_g(g);
+        const std::string label = "g = " + std::to_string(g);
         const EngineState start = equilibrate(scene, 40.0 * c_over_g_nominal);
         const StationaryMeasurement m =
-            measure_stationary(scene, start, realizations, 10.0 * c_over_g_nominal, 1024, segments,
-                               options, "g = " + std::to_string(g));
-        result.events += m.events;
-        ensembles.push_back(ensemble_of(g, scene.particles, m));
-        Scaled s;
-        s.gravity = g;
-        s.kinetic = m.kinetic;
-        s.height = m.height;
-        s.com = m.temperature;
-        s.c = std::sqrt(2.0 * m.kinetic.mean);
-        const double c_over_g = s.c / g;
-        const double k_com = 0.5 * m.temperature.mean; // K_COMz / M... K_COMz = M <V^2>/2; /M below
-        const double normalisation = 4.0 * c_over_g * c_over_g * c_over_g * k_com / scene.particles;
-        // Reference normalisation for the power check: the g = 0.01 time scale for every g.
-        const double fixed = 4.0 * std::pow(std::sqrt(2.0) / 0.01, 3) * 0.5 / scene.particles;
-        // The response from gravity steps dg/g = +-0.2 (averaged: no first-order term), scaled
-        // as chi_hat = chi M g^2/c^2 at omega_hat = omega c/g (the paper's Eqs. scaledchi).
-        analysis::FrequencyGrid grid{m.spectrum.frequency_resolution(),
-                                     m.spectrum.first_reliable_bin, 0};
-        while (grid.omega(grid.count) * c_over_g_nominal <= 6.0) ++grid.count;
+            measure_stationary(scene, start, sizes.realizations, 10.0 * c_over_g_nominal, 1024,
+                               sizes.segments, options, label);
+        events += m.events;
+        out.ensembles.push_back(ensemble_of(g, scene.particles, m));
+        Scaled s = scaled_stationary(g, scene.particles, m);
+        const analysis::FrequencyGrid grid = response_grid(m, c_over_g_nominal);
         const ResponseMeasurement response = measure_response(
-            scene, start, 0.2, full ? 800 : 200, 10.0 * c_over_g_nominal, 12.0 * c_over_g_nominal,
-            8.0 * c_over_g_nominal, grid, m.height.mean, options, "g = " + std::to_string(g));
-        result.events += response.events;
-        const double chi_scale = scene.particles * g * g / (s.c * s.c);
-        const double chi_fixed =
-            scene.particles * 0.01 * 0.01 / 2.0; // g = 0.01, c^2 = 2: power check
-        for (std::size_t j = 0; j < grid.count; ++j) {
-            s.response_omega_hat.push_back(grid.omega(j) * c_over_g);
-            s.chi_real.push_back(response.response.real_part[j] * chi_scale);
-            s.chi_real_error.push_back(response.response.real_error[j] * chi_scale);
-            s.chi_imag.push_back(response.response.imag_part[j] * chi_scale);
-            s.chi_imag_error.push_back(response.response.imag_error[j] * chi_scale);
-            s.chi_raw.push_back(response.response.imag_part[j] * chi_fixed);
-            s.chi_raw_error.push_back(response.response.imag_error[j] * chi_fixed);
-        }
-        for (std::size_t k = m.spectrum.first_reliable_bin; k < m.spectrum.power.size(); ++k) {
-            s.omega_hat.push_back(m.spectrum.angular_frequency[k] * c_over_g);
-            s.s_hat.push_back(m.spectrum.power[k] / normalisation);
-            s.s_hat_error.push_back(m.spectrum.standard_error[k] / normalisation);
-            s.s_raw.push_back(m.spectrum.power[k] / fixed);
-            s.s_raw_error.push_back(m.spectrum.standard_error[k] / fixed);
-        }
-        scaled.push_back(std::move(s));
+            scene, start, 0.2, sizes.response_realizations, 10.0 * c_over_g_nominal,
+            12.0 * c_over_g_nominal, 8.0 * c_over_g_nominal, grid, m.height.mean, options, label);
+        events += response.events;
+        add_scaled_response(s, grid, response, scene.particles);
+        out.scaled.push_back(std::move(s));
     }
+    return out;
+}
 
-    // Compare every g with the middle one on omega_hat bins (every second Hann bin: nearly
-    // independent) in [0.4, 8], interpolating the other spectrum onto the middle one's bins.
+// The table of S_hat for every g on the middle g's bins, and the z-scores of the outer g
+// against the middle one: the collapse, and the two power checks.
+struct SpectrumComparison {
+    Table table;
+    std::vector<double> collapse, unscaled, stretched;
+};
+
+// The power check's frequencies mapped with (c/g)^2 instead of c/g (made equal at the middle
+// g): each g's omega_hat stretched by its (c/g) / (c/g)_middle, 2 or 1/2.
+std::vector<std::vector<double>> stretched_frequencies(const std::vector<Scaled>& scaled) {
     const Scaled& reference = scaled[1];
-    // The power check's frequencies mapped with (c/g)^2 instead of c/g (made equal at the
-    // middle g): each g's omega_hat stretched by its (c/g) / (c/g)_middle, 2 or 1/2.
     std::vector<std::vector<double>> stretched;
     for (const Scaled& s : scaled) {
         stretched.push_back(s.omega_hat);
         for (double& x : stretched.back())
             x *= (s.c / s.gravity) / (reference.c / reference.gravity);
     }
-    std::vector<double> z_collapse, z_unscaled, z_stretched;
+    return stretched;
+}
+
+Table spectrum_table(const std::vector<Scaled>& scaled) {
     Table table{
         "scaled_spectra", {"omega_hat"}, {}, "S_hat(omega_hat) for each g (the paper's Eq. scps)"};
     for (const Scaled& s : scaled) {
         table.columns.push_back("S_hat_g" + std::to_string(s.gravity));
         table.columns.push_back("S_hat_g" + std::to_string(s.gravity) + "_error");
     }
+    return table;
+}
+
+// The z-scores of the outer g at the middle g's bin k, each the other spectrum interpolated
+// onto it.
+void add_spectrum_z_scores(SpectrumComparison& out, const std::vector<Scaled>& scaled,
+                           const std::vector<std::vector<double>>& stretched, std::size_t k) {
+    const Scaled& reference = scaled[1];
+    const double w = reference.omega_hat[k];
+    for (const std::size_t other : {0u, 2u}) {
+        const Scaled& s = scaled[other];
+        if (!covers(s.omega_hat, w)) continue;
+        const double a = interpolate(s.omega_hat, s.s_hat, w),
+                     ea = interpolate(s.omega_hat, s.s_hat_error, w);
+        out.collapse.push_back((a - reference.s_hat[k]) / std::hypot(ea, reference.s_hat_error[k]));
+        const double b = interpolate(s.omega_hat, s.s_raw, w),
+                     eb = interpolate(s.omega_hat, s.s_raw_error, w);
+        // Unscaled: S on the same omega_hat bins but normalised with the g = 0.01 scales.
+        out.unscaled.push_back((b - reference.s_raw[k]) / std::hypot(eb, reference.s_raw_error[k]));
+        if (!covers(stretched[other], w)) continue;
+        const double d = interpolate(stretched[other], s.s_hat, w),
+                     ed = interpolate(stretched[other], s.s_hat_error, w);
+        out.stretched.push_back((d - reference.s_hat[k]) /
+                                std::hypot(ed, reference.s_hat_error[k]));
+    }
+}
+
+// Compare every g with the middle one on omega_hat bins (every second Hann bin: nearly
+// independent) in [0.4, 8], interpolating the other spectrum onto the middle one's bins.
+SpectrumComparison compare_spectra(const std::vector<Scaled>& scaled) {
+    const Scaled& reference = scaled[1];
+    const std::vector<std::vector<double>> stretched = stretched_frequencies(scaled);
+    SpectrumComparison out{spectrum_table(scaled), {}, {}, {}};
     for (std::size_t k = 0; k < reference.omega_hat.size(); ++k) {
         const double w = reference.omega_hat[k];
         // Cut by the nominal c/g = 2^1/2/g: omega_hat = 12 falls next to a bin, and the measured
@@ -247,40 +331,59 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
             row.push_back(interpolate(s.omega_hat, s.s_hat, w));
             row.push_back(interpolate(s.omega_hat, s.s_hat_error, w));
         }
-        table.rows.push_back(row);
+        out.table.rows.push_back(row);
         if (w < 0.4 || w > 8.0 || k % 2) continue;
-        for (const std::size_t other : {0u, 2u}) {
-            const Scaled& s = scaled[other];
-            if (!covers(s.omega_hat, w)) continue;
-            const double a = interpolate(s.omega_hat, s.s_hat, w),
-                         ea = interpolate(s.omega_hat, s.s_hat_error, w);
-            z_collapse.push_back((a - reference.s_hat[k]) /
-                                 std::hypot(ea, reference.s_hat_error[k]));
-            const double b = interpolate(s.omega_hat, s.s_raw, w),
-                         eb = interpolate(s.omega_hat, s.s_raw_error, w);
-            // Unscaled: S on the same omega_hat bins but normalised with the g = 0.01 scales.
-            z_unscaled.push_back((b - reference.s_raw[k]) /
-                                 std::hypot(eb, reference.s_raw_error[k]));
-            if (!covers(stretched[other], w)) continue;
-            const double d = interpolate(stretched[other], s.s_hat, w),
-                         ed = interpolate(stretched[other], s.s_hat_error, w);
-            z_stretched.push_back((d - reference.s_hat[k]) /
-                                  std::hypot(ed, reference.s_hat_error[k]));
-        }
+        add_spectrum_z_scores(out, scaled, stretched, k);
     }
-    result.tables.push_back(table);
-    // chi_hat', chi_hat'' of each g against the middle g on its bins (every third: the response
-    // resolution 2 pi / T_int spans ~3 bins), omega_hat in [0.4, 6].
-    std::vector<double> z_chi, z_chi_unscaled;
-    Table chi_table{"scaled_response",
-                    {"omega_hat"},
-                    {},
-                    "chi_hat', chi_hat'' (the paper's Eqs. scaledchi) per g"};
+    return out;
+}
+
+// The table of chi_hat', chi_hat'' for every g on the middle g's bins, and the z-scores of the
+// outer g against the middle one: the collapse, and the power check without the scaling.
+struct ResponseComparison {
+    Table table;
+    std::vector<double> collapse, unscaled;
+};
+
+Table response_table(const std::vector<Scaled>& scaled) {
+    Table table{"scaled_response",
+                {"omega_hat"},
+                {},
+                "chi_hat', chi_hat'' (the paper's Eqs. scaledchi) per g"};
     for (const Scaled& s : scaled)
         for (const char* part : {"chi_hat_real_g", "chi_hat_imag_g"}) {
-            chi_table.columns.push_back(part + std::to_string(s.gravity));
-            chi_table.columns.push_back(part + std::to_string(s.gravity) + "_error");
+            table.columns.push_back(part + std::to_string(s.gravity));
+            table.columns.push_back(part + std::to_string(s.gravity) + "_error");
         }
+    return table;
+}
+
+void add_response_z_scores(ResponseComparison& out, const std::vector<Scaled>& scaled,
+                           std::size_t k) {
+    const Scaled& reference = scaled[1];
+    const double w = reference.response_omega_hat[k];
+    for (const std::size_t other : {0u, 2u}) {
+        const Scaled& s = scaled[other];
+        if (!covers(s.response_omega_hat, w)) continue;
+        for (const auto& [value, error] : {std::pair{&Scaled::chi_real, &Scaled::chi_real_error},
+                                           std::pair{&Scaled::chi_imag, &Scaled::chi_imag_error}}) {
+            const double a = interpolate(s.response_omega_hat, s.*value, w);
+            const double ea = interpolate(s.response_omega_hat, s.*error, w);
+            out.collapse.push_back((a - (reference.*value)[k]) /
+                                   std::hypot(ea, (reference.*error)[k]));
+        }
+        const double b = interpolate(s.response_omega_hat, s.chi_raw, w);
+        const double eb = interpolate(s.response_omega_hat, s.chi_raw_error, w);
+        out.unscaled.push_back((b - reference.chi_raw[k]) /
+                               std::hypot(eb, reference.chi_raw_error[k]));
+    }
+}
+
+// chi_hat', chi_hat'' of each g against the middle g on its bins (every third: the response
+// resolution 2 pi / T_int spans ~3 bins), omega_hat in [0.4, 6].
+ResponseComparison compare_responses(const std::vector<Scaled>& scaled) {
+    const Scaled& reference = scaled[1];
+    ResponseComparison out{response_table(scaled), {}, {}};
     for (std::size_t k = 0; k < reference.response_omega_hat.size(); ++k) {
         const double w = reference.response_omega_hat[k];
         std::vector<double> row{w};
@@ -290,76 +393,83 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
             row.push_back(interpolate(s.response_omega_hat, s.chi_imag, w));
             row.push_back(interpolate(s.response_omega_hat, s.chi_imag_error, w));
         }
-        chi_table.rows.push_back(row);
+        out.table.rows.push_back(row);
         if (w < 0.4 || k % 3) continue;
-        for (const std::size_t other : {0u, 2u}) {
-            const Scaled& s = scaled[other];
-            if (!covers(s.response_omega_hat, w)) continue;
-            for (const auto& [value, error] :
-                 {std::pair{&Scaled::chi_real, &Scaled::chi_real_error},
-                  std::pair{&Scaled::chi_imag, &Scaled::chi_imag_error}}) {
-                const double a = interpolate(s.response_omega_hat, s.*value, w);
-                const double ea = interpolate(s.response_omega_hat, s.*error, w);
-                z_chi.push_back((a - (reference.*value)[k]) /
-                                std::hypot(ea, (reference.*error)[k]));
-            }
-            const double b = interpolate(s.response_omega_hat, s.chi_raw, w);
-            const double eb = interpolate(s.response_omega_hat, s.chi_raw_error, w);
-            z_chi_unscaled.push_back((b - reference.chi_raw[k]) /
-                                     std::hypot(eb, reference.chi_raw_error[k]));
-        }
+        add_response_z_scores(out, scaled, k);
     }
-    result.tables.push_back(chi_table);
+    return out;
+}
 
-    // The three claims share the case's rate; S_hat's half for its shape bin by bin, half for
-    // its pooled amplitudes.
-    const double rate = case_false_failure_rate / 3;
-    const int dof = realizations - 1;
-    result.checks.push_back(worst_z_check("S_hat(omega_hat) collapses for g = 0.005, 0.01, 0.02",
-                                          z_collapse, dof, rate / 2, false));
-    result.checks.push_back(worst_z_check("POWER without the (c/g)^3 K_COMz/M scaling of S",
-                                          z_unscaled, dof, rate / 2, true));
-    result.checks.push_back(worst_z_check("POWER omega_hat = omega (c/g)^2 instead of omega c/g",
-                                          z_stretched, dof, rate / 2, true));
-    for (const Check& check : amplitude_checks(ensembles, rate / 2)) result.checks.push_back(check);
-    result.checks.push_back(worst_z_check("chi_hat', chi_hat''(omega_hat) collapse for the three g",
-                                          z_chi, full ? 799 : 199, rate, false));
-    result.checks.push_back(worst_z_check("POWER without the M g^2/c^2 scaling of chi''",
-                                          z_chi_unscaled, full ? 799 : 199, rate, true));
+// Z_bar - slope K_bar/(m g), and its error.
+double height_offset(const Scaled& s, double slope) {
+    return s.height.mean - slope * s.kinetic.mean / s.gravity;
+}
 
-    // Z_bar - K_bar/(m g): the same constant for the three g (pairs with the middle g).
-    Table heights{
-        "height_vs_kinetic",
-        {"g", "K_bar", "K_bar_error", "Z_bar", "Z_bar_error", "Z_minus_K_over_mg"},
+double height_offset_error(const Scaled& s, double slope) {
+    return std::hypot(s.height.error, slope * s.kinetic.error / s.gravity);
+}
+
+// The z-score of the outer g's offset against the middle g's.
+double offset_z(const Scaled& s, const Scaled& reference, double slope) {
+    return (height_offset(s, slope) - height_offset(reference, slope)) /
+           std::hypot(height_offset_error(s, slope), height_offset_error(reference, slope));
+}
+
+// Z_bar - K_bar/(m g): the same constant for the three g (pairs with the middle g).
+struct HeightComparison {
+    Table table;
+    std::vector<double> offset, offset_power;
+};
+
+HeightComparison compare_heights(const std::vector<Scaled>& scaled) {
+    HeightComparison out{
+        {"height_vs_kinetic",
+         {"g", "K_bar", "K_bar_error", "Z_bar", "Z_bar_error", "Z_minus_K_over_mg"},
+         {},
+         "mean height [sigma] and kinetic energy per disk [k_B T0] for each g (the paper's Fig. "
+         "3)"},
         {},
-        "mean height [sigma] and kinetic energy per disk [k_B T0] for each g (the paper's Fig. 3)"};
-    std::vector<double> z_offset, z_offset_power;
-    auto offset = [](const Scaled& s, double slope) {
-        return s.height.mean - slope * s.kinetic.mean / s.gravity;
-    };
-    auto offset_error = [](const Scaled& s, double slope) {
-        return std::hypot(s.height.error, slope * s.kinetic.error / s.gravity);
-    };
+        {}};
     for (const Scaled& s : scaled)
-        heights.rows.push_back({s.gravity, s.kinetic.mean, s.kinetic.error, s.height.mean,
-                                s.height.error, offset(s, 1.0)});
+        out.table.rows.push_back({s.gravity, s.kinetic.mean, s.kinetic.error, s.height.mean,
+                                  s.height.error, height_offset(s, 1.0)});
     // The power check's wrong slope: 0.95 moves the pair with g = 0.005 apart by 5 disk
     // diameters, only ~8 times the error of the difference (Z_bar's at g = 0.005 is 0.3 to 0.6
     // diameters by seed), too near the threshold + 3 at some seeds; 0.9 doubles it.
     const double wrong_slope = 0.9;
     for (const std::size_t other : {0u, 2u}) {
-        const Scaled& s = scaled[other];
-        z_offset.push_back((offset(s, 1.0) - offset(reference, 1.0)) /
-                           std::hypot(offset_error(s, 1.0), offset_error(reference, 1.0)));
-        z_offset_power.push_back(
-            (offset(s, wrong_slope) - offset(reference, wrong_slope)) /
-            std::hypot(offset_error(s, wrong_slope), offset_error(reference, wrong_slope)));
+        out.offset.push_back(offset_z(scaled[other], scaled[1], 1.0));
+        out.offset_power.push_back(offset_z(scaled[other], scaled[1], wrong_slope));
     }
-    result.tables.push_back(heights);
+    return out;
+}
+
+void add_spectrum_checks(CaseResult& result, const SpectrumComparison& spectra, int dof,
+                         double rate) {
+    result.checks.push_back(worst_z_check("S_hat(omega_hat) collapses for g = 0.005, 0.01, 0.02",
+                                          spectra.collapse, dof, rate, false));
+    result.checks.push_back(worst_z_check("POWER without the (c/g)^3 K_COMz/M scaling of S",
+                                          spectra.unscaled, dof, rate, true));
+    result.checks.push_back(worst_z_check("POWER omega_hat = omega (c/g)^2 instead of omega c/g",
+                                          spectra.stretched, dof, rate, true));
+}
+
+void add_response_checks(CaseResult& result, const ResponseComparison& responses, int dof,
+                         double rate) {
+    result.checks.push_back(worst_z_check("chi_hat', chi_hat''(omega_hat) collapse for the three g",
+                                          responses.collapse, dof, rate, false));
+    result.checks.push_back(worst_z_check("POWER without the M g^2/c^2 scaling of chi''",
+                                          responses.unscaled, dof, rate, true));
+}
+
+void add_height_checks(CaseResult& result, const HeightComparison& heights, int dof, double rate) {
     result.checks.push_back(worst_z_check("Z_bar = K_bar/(m g) + const, same const for the three g",
-                                          z_offset, dof, rate, false));
-    result.checks.push_back(
-        worst_z_check("POWER Z_bar = 0.9 K_bar/(m g) + const", z_offset_power, dof, rate, true));
+                                          heights.offset, dof, rate, false));
+    result.checks.push_back(worst_z_check("POWER Z_bar = 0.9 K_bar/(m g) + const",
+                                          heights.offset_power, dof, rate, true));
+}
+
+void add_notes(CaseResult& result) {
     result.notes.push_back(
         "S_hat's amplitude, each outer g against g = 0.01, pooled over its omega_hat bins in "
         "[0.4, 8] (sum a/(a+b) / sum b/(a+b)); its error from a delete-one-realization jackknife "
@@ -370,6 +480,33 @@ CaseResult scaling_collapse_g(const CaseOptions& options) {
         "of 1024 samples per realization; chi from dg/g = +-0.2 steps (200 per sign and g); the "
         "const's finite-density correction, ~N_z pi/4 sigma "
         "to first order, does not depend on g; its g dependence is of order N_z^2 m g sigma/k_B T");
+}
+
+} // namespace
+
+CaseResult scaling_collapse_g(const CaseOptions& options) {
+    const bool full = options.scale == Scale::full;
+    CaseResult result;
+    const Sizes sizes{full ? 160 : 24, full ? 8 : 4, full ? 800 : 200};
+    const Measurements measured =
+        measure_gravities({0.005, 0.01, 0.02}, sizes, options, result.events);
+    const SpectrumComparison spectra = compare_spectra(measured.scaled);
+    result.tables.push_back(spectra.table);
+    const ResponseComparison responses = compare_responses(measured.scaled);
+    result.tables.push_back(responses.table);
+
+    // The three claims share the case's rate; S_hat's half for its shape bin by bin, half for
+    // its pooled amplitudes.
+    const double rate = case_false_failure_rate / 3;
+    const int dof = sizes.realizations - 1;
+    add_spectrum_checks(result, spectra, dof, rate / 2);
+    for (const Check& check : amplitude_checks(measured.ensembles, rate / 2))
+        result.checks.push_back(check);
+    add_response_checks(result, responses, sizes.response_realizations - 1, rate);
+    const HeightComparison heights = compare_heights(measured.scaled);
+    result.tables.push_back(heights.table);
+    add_height_checks(result, heights, dof, rate);
+    add_notes(result);
     return result;
 }
 
