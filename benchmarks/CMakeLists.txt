@@ -25,3 +25,7 @@ target_link_libraries(speed_accuracy PRIVATE gfdr_measure gfdr_program nlohmann_
 add_test(NAME speed_accuracy_smoke
   COMMAND speed_accuracy --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/speed_accuracy_smoke.json)
 set_tests_properties(speed_accuracy_smoke PROPERTIES LABELS bench)
+
+# The README's table is generated from results/bench_events.json, never copied.
+add_test(NAME benchmarks_readme_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_table_test.sh)
+set_tests_properties(benchmarks_readme_table PROPERTIES LABELS unit)

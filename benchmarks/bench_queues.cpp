@@ -13,6 +13,7 @@
 #include "reference_engine/engine.hpp"
 #include "reference_engine/event_queue.hpp"
 #include "reference_engine/recorded_workload.hpp"
+#include "reference_engine/run_info.hpp"
 #include "reference_engine/scene.hpp"
 
 #include <benchmark/benchmark.h>
@@ -215,4 +216,12 @@ const bool registered = [] {
 
 } // namespace
 
-BENCHMARK_MAIN();
+// Google Benchmark's main, with the version of this build in the JSON's context.
+int main(int argc, char** argv) {
+    benchmark::AddCustomContext("gfdr_version", gfdr::version_string());
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -3,7 +3,7 @@
 //    in debug builds);
 //  - each disk has exactly one queue entry, its pending event; a pair event is valid while
 //    the partner's velocity counter is unchanged; every velocity change bumps the counter;
-//  - no two disks overlap, nor a disk a wall, by more than initial_overlap_tolerance
+//  - no two disks overlap, nor a disk a wall, by more than overlap_tolerance
 //    (roundoff only): checked on every initial state (place()), and along runs by the engine
 //    and soak tests.
 #include "engine.hpp"
@@ -21,10 +21,6 @@
 
 namespace gfdr {
 namespace {
-
-// How far a given initial state may overlap (disk on disk, disk beyond a wall), in sigma:
-// roundoff only.
-constexpr double initial_overlap_tolerance = 1e-10;
 
 // Relative clocks are re-origined when they pass this, keeping ~1e-13 absolute precision in
 // event times over runs of 1e7 time units and more.
@@ -140,17 +136,16 @@ void Engine::place(const std::vector<double>& x, const std::vector<double>& z,
         cell_[i] = grid_.locate(disk_[i].x, disk_[i].z);
     }
     const double gap = min_gap_neighbours();
-    if (gap < -initial_overlap_tolerance) {
+    if (gap < -overlap_tolerance) {
         std::ostringstream message;
         message << scene_.source << ": initial state: disks overlap by " << -gap
-                << " sigma: valid range: no overlap beyond " << initial_overlap_tolerance
-                << " sigma";
+                << " sigma: valid range: no overlap beyond " << overlap_tolerance << " sigma";
         throw ConfigError(message.str());
     }
     for (std::size_t i = 0; i < n; ++i) {
-        const bool below = disk_[i].z < 0.5 - initial_overlap_tolerance;
+        const bool below = disk_[i].z < 0.5 - overlap_tolerance;
         const bool above =
-            scene_.top_wall_height && disk_[i].z > top_contact_height_ + initial_overlap_tolerance;
+            scene_.top_wall_height && disk_[i].z > top_contact_height_ + overlap_tolerance;
         if (below || above || !std::isfinite(disk_[i].x) || !std::isfinite(disk_[i].z) ||
             !std::isfinite(disk_[i].vx) || !std::isfinite(disk_[i].vz)) {
             std::ostringstream message;
@@ -227,7 +222,6 @@ void Engine::advance_to(double t) {
     // present as if it were time t: an error of the caller, never to pass quietly.
     if (t < time()) {
         std::ostringstream message;
-        message.precision(17);
         message << "Engine::advance_to(t = " << t << "): the engine is already at t = " << time();
         throw std::logic_error(message.str());
     }

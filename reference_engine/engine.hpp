@@ -98,6 +98,10 @@ struct EngineOptions {
     QueueKind queue = QueueKind::calendar;
 };
 
+// How far disks may overlap (disk on disk, disk beyond a wall), in sigma: roundoff only. An
+// initial state beyond it is refused; runs never reach it (the no-overlap tests).
+inline constexpr double overlap_tolerance = 1e-10;
+
 class Engine {
   public:
     // Random initial state (initial_state.cpp) from the scene's seed and realization.

@@ -14,8 +14,8 @@ class ConfigError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// The simulation cannot go on (stalled clock, overlap beyond tolerance); the message names the
-// time, the event count and the particles involved.
+// The simulation cannot go on (the watchdog's stalled clock); the message names the time, the
+// event count and the particles involved.
 class SimulationError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;

@@ -133,9 +133,13 @@ Table checks_table(const CaseResult& result) {
 
 // checks.tsv, the case's tables and summary.json, all or nothing.
 void write_outputs(const fs::path& dir, const nlohmann::json& summary, const CaseResult& result) {
-    std::vector<gfdr::OutputFile> files{{"checks.tsv", table_text(checks_table(result))}};
-    for (const Table& t : result.tables) files.push_back({t.name + ".tsv", table_text(t)});
-    files.push_back({"summary.json", summary.dump(2) + "\n"});
+    // OutputFile views its bytes: the texts live here until the files are written.
+    std::vector<std::pair<std::string, std::string>> texts{
+        {"checks.tsv", table_text(checks_table(result))}};
+    for (const Table& t : result.tables) texts.emplace_back(t.name + ".tsv", table_text(t));
+    texts.emplace_back("summary.json", summary.dump(2) + "\n");
+    std::vector<gfdr::OutputFile> files;
+    for (const auto& [name, text] : texts) files.push_back({name, text});
     gfdr::write_files_atomically(dir, files);
 }
 

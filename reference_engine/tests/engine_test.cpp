@@ -54,7 +54,7 @@ TEST(Watchdog, SameSceneWithTcModelRuns) {
     Engine engine(scene);
     EXPECT_NO_THROW(engine.advance_to(10.0));
     EXPECT_GT(engine.counts().tc_firings, 0u);
-    EXPECT_GT(engine.min_gap_all_pairs(), -1e-10);
+    EXPECT_GT(engine.min_gap_all_pairs(), -overlap_tolerance);
 }
 
 TEST(Clock, ReoriginKeepsPrecisionOverLongRuns) {
@@ -177,7 +177,7 @@ TEST(EdgeCases, ExactlySimultaneousCollisionsHaveADefinedOutcome) {
     });
     EXPECT_NEAR(energy, 1.0, 1e-14);
     EXPECT_NEAR(px, 0.0, 1e-14);
-    EXPECT_GT(a.min_gap_all_pairs(), -1e-10);
+    EXPECT_GT(a.min_gap_all_pairs(), -overlap_tolerance);
     EXPECT_GE(a.counts().pair_collisions, 2u);
     EXPECT_EQ(a.state().vx, b.state().vx);
 

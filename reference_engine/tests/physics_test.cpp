@@ -152,9 +152,9 @@ TEST(Oracle, LongRunStatisticsHavePower) {
     EXPECT_GT(std::fabs(z.t), test::long_run_threshold + 3) << "Z: Welch t " << z.t;
 }
 
-// No overlap beyond 1e-10 sigma after 1e7 events in dense and inelastic scenes. The runs end
-// at t ~ 9200 and ~14900: 8 and 14 clock re-origins, after each of which reused pair times
-// (rounded at the old origin) meet fresh ones (rounded at the new).
+// No overlap beyond overlap_tolerance (1e-10 sigma) after 1e7 events in dense and inelastic scenes.
+// The runs end at t ~ 9200 and ~14900: 8 and 14 clock re-origins, after each of which reused pair
+// times (rounded at the old origin) meet fresh ones (rounded at the new).
 void expect_no_overlap(const char* toml, std::uint64_t events) {
     Scene scene = test::scene_from(toml);
     Engine engine(scene);
@@ -167,7 +167,7 @@ void expect_no_overlap(const char* toml, std::uint64_t events) {
         // (Equal up to the roundoff of wrapping x first: 1e-12 sigma.)
         ASSERT_TRUE(local >= all - 1e-12 && (all > 0.0 || std::fabs(local - all) < 1e-12))
             << local << " vs " << all;
-        ASSERT_GT(worst, -1e-10) << "overlap at t = " << engine.time();
+        ASSERT_GT(worst, -overlap_tolerance) << "overlap at t = " << engine.time();
         const SystemSample s = engine.sample();
         ASSERT_TRUE(std::isfinite(s.K) && std::isfinite(s.Z));
     }
