@@ -4,7 +4,7 @@ find_package(MPI COMPONENTS CXX)
 
 add_executable(reproduce reproduce.cpp plan.cpp campaign.cpp figures.cpp figures_master.cpp
                figures_spectra.cpp figures_fdr.cpp fig11_results.cpp claims.cpp figure_json.cpp
-               realization_file.cpp
+               realization_file.cpp realization_kind.cpp staging.cpp
                run_ledger.cpp)
 target_link_libraries(reproduce PRIVATE gfdr_measure gfdr_program OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 gfdr_plot_script(reproduce ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures.py)

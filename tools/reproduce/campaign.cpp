@@ -9,6 +9,7 @@
 #include "reference_engine/observers.hpp"
 #include "reference_engine/simulation.hpp"
 #include "run_ledger.hpp"
+#include "staging.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -141,7 +142,8 @@ bool branch_state_readable(const std::string& out, const std::string& scene, int
         read_checkpoint(state_path(out, scene, state));
         return state == 0
                    ? std::filesystem::exists(check_path(out, scene))
-                   : read_realization(realization_path(out, scene, "rung", state)).has_value();
+                   : read_realization(realization_path(out, scene, RealizationKind::rung, state))
+                         .has_value();
     } catch (const ConfigError&) {
         return false;
     }
@@ -152,53 +154,52 @@ bool branch_state_readable(const std::string& out, const std::string& scene, int
 // killed task resumes at its last whole rung with the same bytes. Writes base.json last.
 // `report(events, c_g)` after the check and after each rung: a master runs for tens of minutes
 // at paper scale, and the campaign's rate and ETA should see it advance.
-void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const CampaignOptions& options,
-                   const std::function<void(double events, double c_g)>& report) {
-    std::filesystem::create_directories(scene_folder(options.out, needs.name));
-    const Scene master = master_scene(needs, sizes, options.seed);
-    // Without its first branch state (a folder rebuilt from kept files) the check is run again:
-    // it gives the same bytes.
-    if (!branch_state_readable(options.out, needs.name, 0)) {
-        Engine engine(master);
-        double time_scale = guessed_time_scale(master);
-        engine.advance_to(sizes.equilibration * time_scale);
-        // Two adjacent windows must agree in K and Z within 3 combined block errors; otherwise
-        // the second becomes the first and the trajectory is extended (at most 20 times).
-        constexpr int blocks = 8, max_attempts = 20;
-        Window first = measure_window(engine, sizes.check_window * time_scale, blocks), second;
-        BaseState base;
-        for (base.check_attempts = 1; base.check_attempts <= max_attempts; ++base.check_attempts) {
-            second = measure_window(engine, sizes.check_window * time_scale, blocks);
-            time_scale = std::sqrt(2.0 * second.kinetic) / master.gravity;
-            base.kinetic_drift_z = (second.kinetic - first.kinetic) /
-                                   std::hypot(first.kinetic_error, second.kinetic_error);
-            base.height_drift_z = (second.height - first.height) /
-                                  std::hypot(first.height_error, second.height_error);
-            if (std::fabs(base.kinetic_drift_z) < 3.0 && std::fabs(base.height_drift_z) < 3.0) {
-                base.stationary = true;
-                break;
-            }
-            first = second;
+// The stationarity check of a master (check.json and branch state 0): two adjacent windows must
+// agree in K and Z within 3 combined block errors; otherwise the second becomes the first and
+// the trajectory is extended (at most 20 times).
+void check_stationarity(const SceneNeeds& needs, const ScaleSizes& sizes,
+                        const CampaignOptions& options, const Scene& master,
+                        const std::function<void(double events, double c_g)>& report) {
+    Engine engine(master);
+    double time_scale = guessed_time_scale(master);
+    engine.advance_to(sizes.equilibration * time_scale);
+    constexpr int blocks = 8, max_attempts = 20;
+    Window first = measure_window(engine, sizes.check_window * time_scale, blocks), second;
+    BaseState base;
+    for (base.check_attempts = 1; base.check_attempts <= max_attempts; ++base.check_attempts) {
+        second = measure_window(engine, sizes.check_window * time_scale, blocks);
+        time_scale = std::sqrt(2.0 * second.kinetic) / master.gravity;
+        base.kinetic_drift_z = (second.kinetic - first.kinetic) /
+                               std::hypot(first.kinetic_error, second.kinetic_error);
+        base.height_drift_z =
+            (second.height - first.height) / std::hypot(first.height_error, second.height_error);
+        if (std::fabs(base.kinetic_drift_z) < 3.0 && std::fabs(base.height_drift_z) < 3.0) {
+            base.stationary = true;
+            break;
         }
-        write_checkpoint(state_path(options.out, needs.name, 0), master, engine);
-        write_json(
-            check_path(options.out, needs.name),
-            {{"time_scale", time_scale},
-             {"kinetic", second.kinetic},
-             {"height", second.height},
-             {"kinetic_drift_z", base.kinetic_drift_z},
-             {"height_drift_z", base.height_drift_z},
-             {"check_attempts", std::min(base.check_attempts, max_attempts)},
-             {"stationary", base.stationary},
-             {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
-                               " c/g agree in K and Z within 3 combined errors of 8 block means"}});
-        report(static_cast<double>(engine.counts().events),
-               sizes.equilibration + 2 * sizes.check_window);
+        first = second;
     }
-    std::ifstream in(check_path(options.out, needs.name));
-    nlohmann::json base = nlohmann::json::parse(in);
-    const double time_scale = base.at("time_scale");
-    double master_time = 0.0, master_events = 0.0;
+    write_checkpoint(state_path(options.out, needs.name, 0), master, engine);
+    write_json(
+        check_path(options.out, needs.name),
+        {{"time_scale", time_scale},
+         {"kinetic", second.kinetic},
+         {"height", second.height},
+         {"kinetic_drift_z", base.kinetic_drift_z},
+         {"height_drift_z", base.height_drift_z},
+         {"check_attempts", std::min(base.check_attempts, max_attempts)},
+         {"stationary", base.stationary},
+         {"criterion", "two adjacent windows of " + std::to_string(sizes.check_window) +
+                           " c/g agree in K and Z within 3 combined errors of 8 block means"}});
+    report(static_cast<double>(engine.counts().events),
+           sizes.equilibration + 2 * sizes.check_window);
+}
+
+// Branch states 1 .. groups - 1 of the master, each after a rung of ladder_spacing c/g recorded
+// from the one before (those already there and readable are kept).
+void lay_out_branch_states(const SceneNeeds& needs, const ScaleSizes& sizes,
+                           const CampaignOptions& options, const Scene& master, double time_scale,
+                           const std::function<void(double events, double c_g)>& report) {
     const auto rungs_start = Clock::now();
     double rung_events = 0.0; // of the rungs run here (for the rate)
     for (int group = 1; group < sizes.groups; ++group) {
@@ -209,7 +210,8 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
                                       master.profile_bin_width, master.width);
         const auto events = static_cast<double>(rung.counts_end.events - rung.counts_start.events);
         rung_events += events;
-        write_realization(realization_path(options.out, needs.name, "rung", group), rung);
+        write_realization(realization_path(options.out, needs.name, RealizationKind::rung, group),
+                          rung);
         write_checkpoint(state_path(options.out, needs.name, group), master, engine);
         report(events, sizes.ladder_spacing);
         // A master is one long trajectory (tens of minutes at paper scale): progress per rung.
@@ -223,6 +225,21 @@ void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const Campa
                          rung_events / std::max(seconds, 1e-9));
         }
     }
+}
+
+void run_base_task(const SceneNeeds& needs, const ScaleSizes& sizes, const CampaignOptions& options,
+                   const std::function<void(double events, double c_g)>& report) {
+    std::filesystem::create_directories(scene_folder(options.out, needs.name));
+    const Scene master = master_scene(needs, sizes, options.seed);
+    // Without its first branch state (a folder rebuilt from kept files) the check is run again:
+    // it gives the same bytes.
+    if (!branch_state_readable(options.out, needs.name, 0))
+        check_stationarity(needs, sizes, options, master, report);
+    std::ifstream in(check_path(options.out, needs.name));
+    nlohmann::json base = nlohmann::json::parse(in);
+    const double time_scale = base.at("time_scale");
+    lay_out_branch_states(needs, sizes, options, master, time_scale, report);
+    double master_time = 0.0, master_events = 0.0;
     {
         const Engine last(master,
                           read_master_state(options.out, master, needs.name, sizes.groups - 1));
@@ -269,10 +286,10 @@ int realization_tasks(const SceneNeeds& needs) {
     return tasks;
 }
 
-// One file's worth of work: a realization of `kind`, or the scene's master ("master").
+// One file's worth of work: a realization of `kind`, or (no kind) the scene's master.
 struct Task {
     const SceneNeeds* needs;
-    std::string kind;
+    std::optional<RealizationKind> kind;
     int index;
 };
 
@@ -374,9 +391,9 @@ std::string scene_folder(const std::string& out, const std::string& scene) {
     return out + "/scenes/" + scene;
 }
 
-std::string realization_path(const std::string& out, const std::string& scene,
-                             const std::string& kind, int index) {
-    return scene_folder(out, scene) + "/" + kind + "_" + std::to_string(index) + ".bin";
+std::string realization_path(const std::string& out, const std::string& scene, RealizationKind kind,
+                             int index) {
+    return scene_folder(out, scene) + "/" + to_string(kind) + "_" + std::to_string(index) + ".bin";
 }
 
 BaseState read_base_state(const std::string& out, const std::string& scene) {
@@ -407,7 +424,7 @@ nlohmann::json fig11_counts_json(CampaignScale scale, const std::string& scene) 
     for (const SceneNeeds& n : campaign_needs(scale, {11}))
         if (n.name == scene)
             for (const auto& [kind, count] : realization_counts(n))
-                if (count > 0) counts[kind] = count;
+                if (count > 0) counts[to_string(kind)] = count;
     return counts;
 }
 
@@ -452,36 +469,38 @@ std::optional<nlohmann::json> read_fig11_result(const CampaignOptions& options,
     return result;
 }
 
-std::vector<std::pair<std::string, int>> realization_counts(const SceneNeeds& needs) {
-    return {{"stationary", needs.stationary},
-            {"plus", needs.steps},
-            {"minus", needs.steps},
-            {"small_plus", needs.small_steps},
-            {"small_minus", needs.small_steps},
-            {"large_plus", needs.large_steps},
-            {"large_minus", needs.large_steps}};
+std::vector<std::pair<RealizationKind, int>> realization_counts(const SceneNeeds& needs) {
+    using enum RealizationKind;
+    return {{stationary, needs.stationary},
+            {plus, needs.steps},
+            {minus, needs.steps},
+            {small_plus, needs.small_steps},
+            {small_minus, needs.small_steps},
+            {large_plus, needs.large_steps},
+            {large_minus, needs.large_steps}};
 }
 
-double step_of(const ScaleSizes& sizes, const std::string& kind) {
-    return kind.starts_with("small_")   ? sizes.small_step
-           : kind.starts_with("large_") ? sizes.large_step
-                                        : sizes.relative_step;
+double step_of(const ScaleSizes& sizes, StepSize size) {
+    return size == StepSize::small   ? sizes.small_step
+           : size == StepSize::large ? sizes.large_step
+                                     : sizes.relative_step;
 }
 
-double record_samples(const ScaleSizes& sizes, const std::string& kind) {
-    return kind == "stationary" ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
-                                : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
+double record_samples(const ScaleSizes& sizes, RealizationKind kind) {
+    return kind == RealizationKind::stationary
+               ? static_cast<double>(sizes.segment_samples * sizes.segments) - 1.0
+               : (sizes.integration + sizes.tail) * sizes.samples_per_time_scale;
 }
 
 Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed,
-                        const std::string& kind, double time_scale) {
+                        RealizationKind kind, double time_scale) {
     Scene scene = campaign_scene(needs, sizes, seed);
     scene.sample_interval = time_scale / sizes.samples_per_time_scale;
-    if (kind == "stationary") return scene;
-    if (kind.starts_with("small_")) scene.seed += small_step_seed_offset;
-    if (kind.starts_with("large_")) scene.seed += large_step_seed_offset;
-    const double sign = kind.ends_with("plus") ? 1.0 : -1.0;
-    return verify::stepped_scene(scene, step_of(sizes, kind), sign);
+    const std::optional<StepSize> size = step_size(kind);
+    if (!size) return scene;
+    if (size == StepSize::small) scene.seed += small_step_seed_offset;
+    if (size == StepSize::large) scene.seed += large_step_seed_offset;
+    return verify::stepped_scene(scene, step_of(sizes, *size), is_plus(kind) ? 1.0 : -1.0);
 }
 
 namespace {
@@ -511,7 +530,7 @@ double measured_events_per_time_scale(const BaseState& base) {
 }
 
 // c/g of simulated time in one realization of `kind`: its decorrelation and its record.
-double realization_time_scales(const ScaleSizes& sizes, const std::string& kind) {
+double realization_time_scales(const ScaleSizes& sizes, RealizationKind kind) {
     return sizes.decorrelation + record_samples(sizes, kind) / sizes.samples_per_time_scale;
 }
 
@@ -522,7 +541,7 @@ struct ScenePending {
     const SceneNeeds* runs = nullptr; // what is run of the scene (nullptr: nothing)
     bool kept = false;                // its Fig. 11 result is kept
     bool master = false;              // its master is to run
-    std::vector<std::pair<std::string, int>> realizations; // (kind, index) to run
+    std::vector<std::pair<RealizationKind, int>> realizations; // (kind, index) to run
     int skipped = 0; // tasks of the requested figures found done, or not needed (kept)
 };
 
@@ -594,7 +613,8 @@ std::string branch_spacing_line(const std::string& out, const std::string& scene
     std::vector<double> kinetic, height;
     try {
         for (int group = 1; group < sizes.groups; ++group) {
-            const auto rung = read_realization(realization_path(out, scene, "rung", group));
+            const auto rung =
+                read_realization(realization_path(out, scene, RealizationKind::rung, group));
             if (!rung) return "";
             for (const SystemSample& s : rung->samples) {
                 kinetic.push_back(s.K);
@@ -655,7 +675,7 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
             if (count == 0) continue;
             const auto missing = std::count_if(p.realizations.begin(), p.realizations.end(),
                                                [&](const auto& r) { return r.first == kind; });
-            text << ", " << kind << " " << count - missing << "/" << count;
+            text << ", " << to_string(kind) << " " << count - missing << "/" << count;
         }
         const double scene_events = events_left_in(options.out, sizes, p);
         tasks_left += p.realizations.size() + (p.master ? 1 : 0);
@@ -698,6 +718,89 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
     return text.str();
 }
 
+namespace {
+
+// Runs one rank's tasks: reads each branch state once per scene and group (by whichever thread
+// needs it first) and knows each task's expected events, for the ETA.
+class TaskRunner {
+  public:
+    TaskRunner(const CampaignOptions& options, const ScaleSizes& sizes,
+               const std::vector<ScenePending>& scenes)
+        : options_(options), sizes_(sizes), scenes_(scenes) {}
+
+    // A realization's c/g times its scene's events per c/g, measured on the master trajectory
+    // once it is done; a master's, from the branch states it has left to lay out. Read again
+    // before each stage.
+    void measure() {
+        for (const ScenePending& p : scenes_) {
+            per_time_scale_[p.runs->name] = events_per_time_scale_of(options_.out, sizes_, *p.runs);
+            master_left_[p.runs->name] = expected_master_events(options_.out, sizes_, *p.runs);
+        }
+    }
+    double work(const Task& task) const {
+        if (!task.kind) return master_left_.at(task.needs->name);
+        return realization_time_scales(sizes_, *task.kind) * per_time_scale_.at(task.needs->name);
+    }
+    // Runs the task; returns its events and the work it reported beyond its progress calls.
+    std::pair<double, double> run(const Task& task, Progress& progress) {
+        if (!task.kind) {
+            const double per_c_g = guessed_events_per_c_g(sizes_, *task.needs);
+            double reported = 0.0;
+            run_base_task(*task.needs, sizes_, options_, [&](double events, double c_g) {
+                reported += c_g * per_c_g;
+                progress.advance(events, c_g * per_c_g);
+            });
+            return {0.0, work(task) - reported};
+        }
+        const BaseState base = read_base_state(options_.out, task.needs->name);
+        verify::EnsemblePlan plan;
+        plan.scene =
+            realization_scene(*task.needs, sizes_, options_.seed, *task.kind, base.time_scale);
+        plan.decorrelation = sizes_.decorrelation * base.time_scale;
+        plan.record = plan.scene.sample_interval * record_samples(sizes_, *task.kind);
+        const EngineState& state = branch_state(*task.needs, task.index % sizes_.groups);
+        const verify::Realization r = verify::run_realization(plan, state, task.index);
+        write_realization(realization_path(options_.out, task.needs->name, *task.kind, task.index),
+                          r);
+        return {static_cast<double>(r.counts_end.events), work(task)};
+    }
+
+  private:
+    const EngineState& branch_state(const SceneNeeds& scene_needs, int group) {
+        std::lock_guard lock(states_mutex_);
+        auto key = std::make_pair(scene_needs.name, group);
+        auto it = states_.find(key);
+        if (it == states_.end())
+            it = states_
+                     .emplace(key,
+                              read_master_state(options_.out,
+                                                master_scene(scene_needs, sizes_, options_.seed),
+                                                scene_needs.name, group))
+                     .first;
+        return it->second;
+    }
+
+    const CampaignOptions& options_;
+    const ScaleSizes& sizes_;
+    const std::vector<ScenePending>& scenes_;
+    std::map<std::pair<std::string, int>, EngineState> states_;
+    std::mutex states_mutex_;
+    std::map<std::string, double> per_time_scale_, master_left_;
+};
+
+// The stage's label in the progress line: its masters and whose realizations it runs.
+std::string stage_label(const std::vector<Task>& stage, std::size_t k, std::size_t stages) {
+    std::string label = "stage " + std::to_string(k + 1) + " of " + std::to_string(stages);
+    const auto masters =
+        std::count_if(stage.begin(), stage.end(), [](const Task& t) { return !t.kind; });
+    if (masters == 1) label += ", master of " + stage.front().needs->name;
+    if (masters > 1) label += ", " + std::to_string(masters) + " masters";
+    if (stage.back().kind) label += ", realizations of " + stage.back().needs->name;
+    return label;
+}
+
+} // namespace
+
 CampaignTotals run_campaign(const CampaignOptions& options) {
     const auto start = Clock::now();
     const ScaleSizes sizes = sizes_for(options.scale);
@@ -705,138 +808,53 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
     CampaignTotals totals;
 
     // Every rank lists the pending tasks before any rank writes: the shares stay consistent.
-    // The cheapest scene (by expected events left) first: a campaign spread over sittings
-    // completes (and keeps: fig11.json) whole scenes early.
     const std::vector<SceneNeeds> beside_fig11 = needs_beside_fig11(options);
     std::vector<ScenePending> scenes;
     for (ScenePending& p : pending_work(options, needs, beside_fig11)) {
         totals.tasks_skipped += p.skipped;
         if (p.runs && (p.master || !p.realizations.empty())) scenes.push_back(std::move(p));
     }
-    std::vector<double> cost;
-    for (const ScenePending& p : scenes) cost.push_back(events_left_in(options.out, sizes, p));
-    std::vector<std::size_t> order(scenes.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return cost[a] < cost[b]; });
-
-    // Stages, each ended by a barrier: a stage runs the realizations of the next scene, once its
-    // master is done, beside the next master, so that a master's long single trajectory fills
-    // one thread while the others work; when the next scene's master is not done, that master
-    // and the following ones, as many as there are threads in all.
+    std::vector<SceneWork> work_left;
+    for (const ScenePending& p : scenes)
+        work_left.push_back(
+            {p.master, p.realizations.size(), events_left_in(options.out, sizes, p)});
     std::vector<std::vector<Task>> stages;
-    {
-        // Masters alone (Figs. 1-4 need no realizations): all in one stage, none waits for
-        // another to finish, the longest first so that the last to finish is a short one.
-        const bool masters_only = std::all_of(scenes.begin(), scenes.end(),
-                                              [](const auto& p) { return p.realizations.empty(); });
-        if (masters_only) std::reverse(order.begin(), order.end());
-        std::vector<bool> ready(order.size());
-        for (std::size_t k = 0; k < order.size(); ++k) ready[k] = !scenes[order[k]].master;
-        const std::size_t workers = masters_only
-                                        ? scenes.size()
-                                        : static_cast<std::size_t>(options.threads * options.ranks);
-        std::size_t next_master = 0;
-        for (std::size_t next = 0; next < order.size();) {
-            if (ready[next] && scenes[order[next]].realizations.empty()) { // a master alone
-                ++next;
-                continue;
-            }
-            std::vector<Task> stage;
-            std::vector<std::size_t> mastered;
-            const bool realizations = ready[next];
-            for (; next_master < order.size() && mastered.size() < (realizations ? 1 : workers);
-                 ++next_master)
-                if (!ready[next_master]) {
-                    stage.push_back({scenes[order[next_master]].runs, "master", 0});
-                    mastered.push_back(next_master);
-                }
-            if (realizations) {
-                const ScenePending& p = scenes[order[next]];
-                for (const auto& [kind, index] : p.realizations)
-                    stage.push_back({p.runs, kind, index});
-                ++next;
-            }
-            for (std::size_t k : mastered) ready[k] = true;
-            stages.push_back(std::move(stage));
+    for (const auto& planned :
+         plan_stages(work_left, static_cast<std::size_t>(options.threads * options.ranks))) {
+        std::vector<Task> stage;
+        for (const StageTask& t : planned) {
+            const ScenePending& p = scenes[t.scene];
+            if (!t.realization)
+                stage.push_back({p.runs, std::nullopt, 0});
+            else
+                stage.push_back({p.runs, p.realizations[*t.realization].first,
+                                 p.realizations[*t.realization].second});
         }
+        stages.push_back(std::move(stage));
     }
 
-    // Branch states are read once per scene and group, by whichever thread needs one first.
-    std::map<std::pair<std::string, int>, EngineState> states;
-    std::mutex states_mutex;
-    auto branch_state = [&](const SceneNeeds& scene_needs, int group) -> const EngineState& {
-        std::lock_guard lock(states_mutex);
-        auto key = std::make_pair(scene_needs.name, group);
-        auto it = states.find(key);
-        if (it == states.end())
-            it = states
-                     .emplace(key, read_master_state(options.out,
-                                                     master_scene(scene_needs, sizes, options.seed),
-                                                     scene_needs.name, group))
-                     .first;
-        return it->second;
-    };
-    // A task's expected events (for the ETA): a realization's c/g times its scene's events per
-    // c/g, measured on the master trajectory once it is done (read again before each stage).
-    // A master's, from the branch states it has left to lay out at the start of the stage.
-    std::map<std::string, double> per_time_scale, master_left;
-    auto measure = [&] {
-        for (const ScenePending& p : scenes) {
-            per_time_scale[p.runs->name] = events_per_time_scale_of(options.out, sizes, *p.runs);
-            master_left[p.runs->name] = expected_master_events(options.out, sizes, *p.runs);
-        }
-    };
-    auto work = [&](const Task& task) {
-        if (task.kind == "master") return master_left.at(task.needs->name);
-        return realization_time_scales(sizes, task.kind) * per_time_scale.at(task.needs->name);
-    };
-    auto run = [&](const Task& task, Progress& progress) -> std::pair<double, double> {
-        if (task.kind == "master") {
-            const double per_c_g = guessed_events_per_c_g(sizes, *task.needs);
-            double reported = 0.0;
-            run_base_task(*task.needs, sizes, options, [&](double events, double c_g) {
-                reported += c_g * per_c_g;
-                progress.advance(events, c_g * per_c_g);
-            });
-            return {0.0, work(task) - reported};
-        }
-        const BaseState base = read_base_state(options.out, task.needs->name);
-        verify::EnsemblePlan plan;
-        plan.scene =
-            realization_scene(*task.needs, sizes, options.seed, task.kind, base.time_scale);
-        plan.decorrelation = sizes.decorrelation * base.time_scale;
-        plan.record = plan.scene.sample_interval * record_samples(sizes, task.kind);
-        const EngineState& state = branch_state(*task.needs, task.index % sizes.groups);
-        const verify::Realization r = verify::run_realization(plan, state, task.index);
-        write_realization(realization_path(options.out, task.needs->name, task.kind, task.index),
-                          r);
-        return {static_cast<double>(r.counts_end.events), work(task)};
-    };
+    TaskRunner runner(options, sizes, scenes);
     options.barrier();
     RunLedger ledger(options);
     double events_before = 0.0; // this rank's, in the stages before this one
     int tasks_before = 0;
     for (std::size_t k = 0; k < stages.size(); ++k) {
-        measure();
+        runner.measure();
         // This rank's work in the stages after this one, for the ETA of the whole campaign.
         double later_work = 0.0;
         for (std::size_t j = k + 1; j < stages.size(); ++j)
             for (std::size_t t = 0; t < stages[j].size(); ++t)
                 if (static_cast<int>(t % static_cast<std::size_t>(options.ranks)) == options.rank)
-                    later_work += work(stages[j][t]);
-        std::string label =
-            "stage " + std::to_string(k + 1) + " of " + std::to_string(stages.size());
-        const auto masters = std::count_if(stages[k].begin(), stages[k].end(),
-                                           [](const Task& t) { return t.kind == "master"; });
-        if (masters == 1) label += ", master of " + stages[k].front().needs->name;
-        if (masters > 1) label += ", " + std::to_string(masters) + " masters";
-        if (stages[k].back().kind != "master")
-            label += ", realizations of " + stages[k].back().needs->name;
-        Progress progress(options.quiet, label, [&](double events, std::size_t tasks) {
-            ledger.update(events_before + events, tasks_before + static_cast<int>(tasks));
-        });
-        run_share(stages[k], options, progress, run, work, later_work);
+                    later_work += runner.work(stages[j][t]);
+        Progress progress(options.quiet, stage_label(stages[k], k, stages.size()),
+                          [&](double events, std::size_t tasks) {
+                              ledger.update(events_before + events,
+                                            tasks_before + static_cast<int>(tasks));
+                          });
+        run_share(
+            stages[k], options, progress,
+            [&](const Task& task, Progress& p) { return runner.run(task, p); },
+            [&](const Task& task) { return runner.work(task); }, later_work);
         options.barrier();
         totals.tasks_run += static_cast<int>(stages[k].size());
         events_before += progress.events();

@@ -4,15 +4,15 @@
 // branches from branch state (index % groups). The campaign runs in stages, the scene with the
 // fewest expected events left first: a stage runs one scene's realizations beside the next
 // scene's master (or, when that master is not done, the next masters, one per thread), so that
-// a campaign spread over sittings completes whole scenes early. Each task writes one file,
-// atomically, whose
-// contents depend only on (scene, seed, index): tasks are spread over MPI ranks (index % ranks)
-// and OpenMP threads in any order, files already present are skipped, so a killed campaign
-// resumes without losing or repeating a realization and gives the same bytes at any thread or
-// rank count.
+// a campaign spread over sittings completes whole scenes early (staging.hpp). Each task writes
+// one file, atomically, whose contents depend only on (scene, seed, index): tasks are spread over
+// MPI ranks (index % ranks) and OpenMP threads in any order, files already present are skipped,
+// so a killed campaign resumes without losing or repeating a realization and gives the same
+// bytes at any thread or rank count.
 #pragma once
 
 #include "plan.hpp"
+#include "realization_kind.hpp"
 
 #include "measure/ensemble.hpp"
 
@@ -62,23 +62,22 @@ struct BaseState {
 };
 
 std::string scene_folder(const std::string& out, const std::string& scene);
-std::string realization_path(const std::string& out, const std::string& scene,
-                             const std::string& kind, int index);
+std::string realization_path(const std::string& out, const std::string& scene, RealizationKind kind,
+                             int index);
 BaseState read_base_state(const std::string& out, const std::string& scene);
 
-// The kinds of realization files ("stationary", "plus", "minus", "small_plus", "small_minus",
-// "large_plus", "large_minus") and how many of each these needs.
-std::vector<std::pair<std::string, int>> realization_counts(const SceneNeeds& needs);
+// How many realizations of each kind but the rungs (the master's) these needs.
+std::vector<std::pair<RealizationKind, int>> realization_counts(const SceneNeeds& needs);
 
-// dg/g of a step kind ("plus", "small_minus", ...; any prefix of one: "", "small_", "large_").
-double step_of(const ScaleSizes& sizes, const std::string& kind);
+// dg/g of a step size.
+double step_of(const ScaleSizes& sizes, StepSize size);
 
 // Sample intervals recorded by a realization of this kind (after its decorrelation).
-double record_samples(const ScaleSizes& sizes, const std::string& kind);
+double record_samples(const ScaleSizes& sizes, RealizationKind kind);
 
 // The scene of a realization kind with its sample interval set from the base state.
 Scene realization_scene(const SceneNeeds& needs, const ScaleSizes& sizes, std::uint64_t seed,
-                        const std::string& kind, double time_scale);
+                        RealizationKind kind, double time_scale);
 
 // Fig. 11's result for one scene (its panel, claims and T_eff / T), written to the scene's folder
 // when its ensembles are reduced complete. It is small, where the realization files it comes

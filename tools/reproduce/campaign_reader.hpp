@@ -26,7 +26,7 @@ struct SceneData {
     SceneNeeds needs;
     BaseState base;
     Scene scene; // stationary scene with the campaign's sample interval
-    std::map<std::string, std::vector<Realization>> runs; // by kind, "rung" for the master's
+    std::map<RealizationKind, std::vector<Realization>> runs; // by kind
     // Long-time averages over the rungs of the master trajectory (blocks of ladder_spacing c/g).
     MeanError block_kinetic, block_com_kinetic, block_height;
     // From the stationary realizations (if the figures need them).
@@ -34,8 +34,8 @@ struct SceneData {
     double c = 0.0;        // thermal velocity
     MeanError com_kinetic; // K_COMz = T_eff / 2
     bool ensembles_loaded = false;
-    // The FDR's chi'' through each step ensemble's window (by kind prefix), computed once.
-    std::map<std::string, std::optional<verify::WindowedPredictions>> predictions;
+    // The FDR's chi'' through each step ensemble's window (by step size), computed once.
+    std::map<StepSize, std::optional<verify::WindowedPredictions>> predictions;
 };
 
 class CampaignReader {
@@ -57,13 +57,13 @@ class CampaignReader {
         SceneData d;
         d.needs = needs_.at(name);
         d.base = read_base_state(options_.out, name);
-        d.scene =
-            realization_scene(d.needs, sizes_, options_.seed, "stationary", d.base.time_scale);
-        auto& rungs = d.runs["rung"];
+        d.scene = realization_scene(d.needs, sizes_, options_.seed, RealizationKind::stationary,
+                                    d.base.time_scale);
+        auto& rungs = d.runs[RealizationKind::rung];
         for (int j = 1; j < sizes_.groups; ++j) {
-            auto rung = read_realization(realization_path(options_.out, name, "rung", j));
-            if (!rung)
-                throw NotComputedYet(realization_path(options_.out, name, "rung", j) + ": missing");
+            const std::string path = realization_path(options_.out, name, RealizationKind::rung, j);
+            auto rung = read_realization(path);
+            if (!rung) throw NotComputedYet(path + ": missing");
             rungs.push_back(std::move(*rung));
         }
         std::vector<double> k, kc, z;
@@ -90,7 +90,7 @@ class CampaignReader {
         SceneData& d = master(r, g);
         if (d.ensembles_loaded) return d;
         if (d.needs.stationary > 0) {
-            d.stationary = verify::reduce_stationary(d.scene, runs(d, "stationary"),
+            d.stationary = verify::reduce_stationary(d.scene, runs(d, RealizationKind::stationary),
                                                      sizes_.segment_samples, groups());
             d.c = analysis::thermal_velocity(d.stationary.kinetic.mean);
             d.com_kinetic = {0.5 * d.stationary.temperature.mean,
@@ -101,7 +101,7 @@ class CampaignReader {
     }
     // The scene's realizations of `kind`, read when a figure first asks for them; throws
     // NotComputedYet if one is missing (an interim report then leaves out what needed them).
-    const std::vector<Realization>& runs(SceneData& d, const std::string& kind) {
+    const std::vector<Realization>& runs(SceneData& d, RealizationKind kind) {
         auto found = d.runs.find(kind);
         if (found != d.runs.end()) return found->second;
         int count = 0;
@@ -129,6 +129,5 @@ class CampaignReader {
     std::map<std::string, SceneNeeds> needs_;
     std::map<std::string, SceneData> data_;
 };
-
 
 } // namespace gfdr::reproduce

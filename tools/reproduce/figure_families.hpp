@@ -33,11 +33,11 @@ std::array<double, 4> line_fit(const std::vector<double>& x, const std::vector<d
                                const std::vector<double>& error);
 // The response grid: the spectrum's bins from its first reliable one up to omega_hat = 8.
 analysis::FrequencyGrid response_grid(const SceneData& d);
-// chi from the step ensemble whose kinds start with `prefix` ("", "large_"; "small_": Fig. 8's,
-// without the scaling relation). `bound_remainder`: add the bound on what the +-dg average
-// leaves to the errors (not where the remainder is removed otherwise, as by remainder_claims).
+// chi from the step ensemble of `size` (the small one, Fig. 8's, without the scaling relation).
+// `bound_remainder`: add the bound on what the +-dg average leaves to the errors (not where the
+// remainder is removed otherwise, as by remainder_claims).
 verify::ResponseMeasurement response_of(CampaignReader& campaign, SceneData& d,
-                                        const std::string& prefix = "",
+                                        StepSize size = StepSize::main,
                                         bool bound_remainder = true);
 
 } // namespace gfdr::reproduce

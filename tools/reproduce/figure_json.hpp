@@ -12,9 +12,9 @@ namespace gfdr::reproduce {
 nlohmann::json series(const std::string& label, const std::string& style,
                       const std::vector<double>& x, const std::vector<double>& y,
                       const std::vector<double>& yerr = {});
-nlohmann::json panel(const std::string& title, const std::string& xlabel,
-                     const std::string& ylabel, nlohmann::json list,
-                     const std::string& xscale = "linear", const std::string& yscale = "linear");
+nlohmann::json panel(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+                     nlohmann::json list, const std::string& xscale = "linear",
+                     const std::string& yscale = "linear");
 std::string label_r(double r); // "r = 0.99"
 
 } // namespace gfdr::reproduce

@@ -30,13 +30,13 @@ analysis::FrequencyGrid response_grid(const SceneData& d) {
     return verify::response_grid(d.stationary.spectrum, d.c / d.scene.gravity);
 }
 
-verify::ResponseMeasurement response_of(CampaignReader& campaign, SceneData& d,
-                                        const std::string& prefix, bool bound_remainder) {
+verify::ResponseMeasurement response_of(CampaignReader& campaign, SceneData& d, StepSize size,
+                                        bool bound_remainder) {
     const ScaleSizes& s = campaign.sizes();
-    const bool small = prefix == "small_";
-    const double step = step_of(s, prefix);
-    auto m = verify::reduce_response(d.scene, step, campaign.runs(d, prefix + "plus"),
-                                     campaign.runs(d, prefix + "minus"),
+    const bool small = size == StepSize::small;
+    const double step = step_of(s, size);
+    auto m = verify::reduce_response(d.scene, step, campaign.runs(d, step_kind(size, true)),
+                                     campaign.runs(d, step_kind(size, false)),
                                      s.integration * d.base.time_scale, response_grid(d),
                                      d.stationary.height_groups, campaign.groups(), !small);
     if (bound_remainder) verify::bound_step_remainder(m, step);

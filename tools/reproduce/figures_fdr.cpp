@@ -4,7 +4,6 @@
 #include "figure_families.hpp"
 #include "figure_json.hpp"
 
-#include "campaign_reader.hpp"
 #include "analysis/fdr.hpp"
 #include "analysis/langevin_closed_form.hpp"
 #include "analysis/langevin_fit.hpp"
@@ -12,6 +11,7 @@
 #include "analysis/statistics.hpp"
 #include "analysis/velocity_distribution.hpp"
 #include "analysis/windowed_fdr.hpp"
+#include "campaign_reader.hpp"
 #include "measure/fdr_measurement.hpp"
 #include "measure/fdr_reduction.hpp"
 #include "measure/fdr_sum_rule.hpp"
@@ -19,9 +19,9 @@
 #include "realization_file.hpp"
 #include "reference_engine/errors.hpp"
 #include "reference_engine/run_info.hpp"
-#include <gsl/gsl_cdf.h>
 #include <algorithm>
 #include <cmath>
+#include <gsl/gsl_cdf.h>
 #include <limits>
 #include <map>
 #include <optional>
@@ -40,15 +40,15 @@ namespace {
 // stationary records are shorter than the stretched step records (tiny test campaigns).
 std::optional<WindowedPredictions> windowed_predictions(CampaignReader& campaign, SceneData& d,
                                                         const analysis::FrequencyGrid& grid,
-                                                        const std::string& prefix) {
-    const double dt = d.scene.sample_interval, step = step_of(campaign.sizes(), prefix);
+                                                        StepSize size) {
+    const double dt = d.scene.sample_interval, step = step_of(campaign.sizes(), size);
     const double window = campaign.sizes().integration * d.base.time_scale;
     const double record =
-        static_cast<double>(campaign.runs(d, prefix + "plus").front().samples.size()) * dt;
+        static_cast<double>(campaign.runs(d, step_kind(size, true)).front().samples.size()) * dt;
     try {
         return verify::windowed_predictions(
-            verify::sample_series(campaign.runs(d, "stationary"), &SystemSample::Z), d.stationary,
-            dt, step, window, record, grid);
+            verify::sample_series(campaign.runs(d, RealizationKind::stationary), &SystemSample::Z),
+            d.stationary, dt, step, window, record, grid);
     } catch (const std::invalid_argument&) {
         throw ConfigError(d.scene.source + ": the FDR prediction needs >= 2 groups of records");
     }
@@ -80,19 +80,18 @@ std::string per_sign_text(const std::vector<analysis::FdrScale>& per_sign) {
     return text;
 }
 
-// From the step ensemble of `prefix` ("" or "large_"), with or without the remainder bound in
-// the errors of chi'' (response_of).
+// From the step ensemble of `size` (main or large), with or without the remainder bound in the
+// errors of chi'' (response_of).
 FdrPanel fdr_panel(CampaignReader& campaign, SceneData& d, const std::string& title, double low_hat,
-                   double high_hat, const std::string& prefix = "", bool bound_remainder = true) {
-    const auto m = response_of(campaign, d, prefix, bound_remainder);
+                   double high_hat, StepSize size = StepSize::main, bool bound_remainder = true) {
+    const auto m = response_of(campaign, d, size, bound_remainder);
     const auto grid = response_grid(d);
     const double time_scale = d.c / d.scene.gravity;
     const std::size_t stride = verify::fdr_band_stride(
         grid, d.stationary.spectrum, campaign.sizes().integration * d.base.time_scale);
-    auto cached = d.predictions.find(prefix);
+    auto cached = d.predictions.find(size);
     if (cached == d.predictions.end())
-        cached =
-            d.predictions.emplace(prefix, windowed_predictions(campaign, d, grid, prefix)).first;
+        cached = d.predictions.emplace(size, windowed_predictions(campaign, d, grid, size)).first;
     const verify::FdrTemperature t = verify::fdr_temperature(
         d.stationary, m, grid, cached->second, low_hat / time_scale, high_hat / time_scale, stride);
     const auto& fdr = t.fdr;
@@ -177,16 +176,18 @@ bool remainder_claims(CampaignReader& campaign, SceneData& d, FdrPanel& p, Figur
     const ScaleSizes& s = campaign.sizes();
     const double r = d.needs.restitution;
     try {
-        campaign.runs(d, "large_plus");
-        campaign.runs(d, "large_minus");
+        campaign.runs(d, RealizationKind::large_plus);
+        campaign.runs(d, RealizationKind::large_minus);
     } catch (const NotComputedYet&) {
         if (!campaign.options().report_only) throw;
         p.panel["t_fdr_over_t_eff_large_step"] = "pending";
         return false;
     }
-    const FdrPanel large = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "large_");
-    const FdrPanel relative_free = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "", false);
-    const FdrPanel large_free = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, "large_", false);
+    const FdrPanel large = fdr_panel(campaign, d, label_r(r), 1.0, 4.0, StepSize::large);
+    const FdrPanel relative_free =
+        fdr_panel(campaign, d, label_r(r), 1.0, 4.0, StepSize::main, false);
+    const FdrPanel large_free =
+        fdr_panel(campaign, d, label_r(r), 1.0, 4.0, StepSize::large, false);
     if (!large.scale || !relative_free.scale || !large_free.scale) return true;
     char step[48];
     std::snprintf(step, sizeof step, "dg/g = %g", s.large_step);
@@ -227,7 +228,7 @@ bool remainder_claims(CampaignReader& campaign, SceneData& d, FdrPanel& p, Figur
 void fdr_diagnostics(CampaignReader& campaign, SceneData& d, FigureOutput& f, json& panel) {
     const double r = d.needs.restitution, step = campaign.sizes().relative_step;
     const double time_scale = d.c / d.scene.gravity;
-    const auto m = response_of(campaign, d, "", false);
+    const auto m = response_of(campaign, d, StepSize::main, false);
     const verify::SumRule rule =
         verify::sum_rule(d.stationary, m, response_grid(d), time_scale,
                          static_cast<double>(d.scene.particles), step, {2.0, 4.0, 8.0});
@@ -249,10 +250,10 @@ void fdr_diagnostics(CampaignReader& campaign, SceneData& d, FigureOutput& f, js
                                0.0, at4.difference / rule.value,
                                at4.difference_error / rule.value));
     try {
-        const verify::TimeDomainReduction t =
-            verify::fdr_in_time(d.scene, campaign.runs(d, "stationary"), campaign.runs(d, "plus"),
-                                campaign.runs(d, "minus"), d.stationary, time_scale, step,
-                                static_cast<std::size_t>(campaign.groups()), 1.0);
+        const verify::TimeDomainReduction t = verify::fdr_in_time(
+            d.scene, campaign.runs(d, RealizationKind::stationary),
+            campaign.runs(d, RealizationKind::plus), campaign.runs(d, RealizationKind::minus),
+            d.stationary, time_scale, step, static_cast<std::size_t>(campaign.groups()), 1.0);
         const verify::TimeDomainFdr& c = t.fdr;
         panel["fdr_in_time"] = {{"lag_hat", c.lag_hat},
                                 {"response", c.response},
@@ -368,7 +369,8 @@ Fig11Result fig11_result(CampaignReader& campaign, SceneData& d) {
     double events = 0.0; // of the realizations read here
     for (auto kind = counts.begin(); complete && kind != counts.end(); ++kind)
         for (int i = 0; i < kind.value().get<int>(); ++i)
-            events += static_cast<double>(campaign.runs(d, kind.key()).at(i).counts_end.events);
+            events += static_cast<double>(
+                campaign.runs(d, realization_kind(kind.key())).at(i).counts_end.events);
     json result{{"scene", d.needs.name},
                 {"scale", to_string(campaign.options().scale)},
                 {"seed", campaign.options().seed},

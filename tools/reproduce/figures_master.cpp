@@ -4,7 +4,6 @@
 #include "figure_families.hpp"
 #include "figure_json.hpp"
 
-#include "campaign_reader.hpp"
 #include "analysis/fdr.hpp"
 #include "analysis/langevin_closed_form.hpp"
 #include "analysis/langevin_fit.hpp"
@@ -12,6 +11,7 @@
 #include "analysis/statistics.hpp"
 #include "analysis/velocity_distribution.hpp"
 #include "analysis/windowed_fdr.hpp"
+#include "campaign_reader.hpp"
 #include "measure/fdr_measurement.hpp"
 #include "measure/fdr_reduction.hpp"
 #include "measure/fdr_sum_rule.hpp"
@@ -19,9 +19,9 @@
 #include "realization_file.hpp"
 #include "reference_engine/errors.hpp"
 #include "reference_engine/run_info.hpp"
-#include <gsl/gsl_cdf.h>
 #include <algorithm>
 #include <cmath>
+#include <gsl/gsl_cdf.h>
 #include <limits>
 #include <map>
 #include <optional>
@@ -43,7 +43,7 @@ FigureOutput figure1(CampaignReader& campaign) {
     json panels = json::array();
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.master(r, 1e-3);
-        const Realization& last = d.runs["rung"].back();
+        const Realization& last = d.runs[RealizationKind::rung].back();
         // The engine keeps x unwrapped between cell crossings: fold it into the periodic strip.
         std::vector<double> x;
         for (double xi : last.snapshot_x)
@@ -55,7 +55,7 @@ FigureOutput figure1(CampaignReader& campaign) {
     for (double r : {0.999, 0.992}) {
         SceneData& d = campaign.master(r, 1e-3);
         std::vector<double> z, phi;
-        const auto& runs = d.runs["rung"];
+        const auto& runs = d.runs[RealizationKind::rung];
         for (std::size_t b = 0; b < runs.front().profile.size(); ++b) {
             double sum = 0;
             for (const Realization& run : runs)

@@ -4,7 +4,6 @@
 #include "figure_families.hpp"
 #include "figure_json.hpp"
 
-#include "campaign_reader.hpp"
 #include "analysis/fdr.hpp"
 #include "analysis/langevin_closed_form.hpp"
 #include "analysis/langevin_fit.hpp"
@@ -12,6 +11,7 @@
 #include "analysis/statistics.hpp"
 #include "analysis/velocity_distribution.hpp"
 #include "analysis/windowed_fdr.hpp"
+#include "campaign_reader.hpp"
 #include "measure/fdr_measurement.hpp"
 #include "measure/fdr_reduction.hpp"
 #include "measure/fdr_sum_rule.hpp"
@@ -19,9 +19,9 @@
 #include "realization_file.hpp"
 #include "reference_engine/errors.hpp"
 #include "reference_engine/run_info.hpp"
-#include <gsl/gsl_cdf.h>
 #include <algorithm>
 #include <cmath>
+#include <gsl/gsl_cdf.h>
 #include <limits>
 #include <map>
 #include <optional>
@@ -43,7 +43,7 @@ FigureOutput figure5(CampaignReader& campaign) {
     for (double r : fdr_restitutions()) {
         SceneData& d = campaign.scene(r, 1e-3);
         const auto velocities = verify::concatenate_groups(
-            verify::sample_series(campaign.runs(d, "stationary"), &SystemSample::Vz),
+            verify::sample_series(campaign.runs(d, RealizationKind::stationary), &SystemSample::Vz),
             campaign.groups());
         const auto p = analysis::scaled_velocity_distribution(velocities);
         std::vector<double> centre;
@@ -148,10 +148,10 @@ FigureOutput figure7(CampaignReader& campaign) {
         options.sample_interval = d.scene.sample_interval;
         options.segment_length = campaign.sizes().segment_samples;
         const auto kinetic = analysis::estimate_power_spectrum(
-            verify::concatenate_groups(verify::sample_series(campaign.runs(d, "stationary"),
-                                                             &SystemSample::K,
-                                                             1.0 / d.scene.gravity),
-                                       campaign.groups()),
+            verify::concatenate_groups(
+                verify::sample_series(campaign.runs(d, RealizationKind::stationary),
+                                      &SystemSample::K, 1.0 / d.scene.gravity),
+                campaign.groups()),
             options);
         const ScaledSpectrum z = scaled_spectrum(d, 8.0);
         std::vector<double> w, sk, ske;
@@ -203,7 +203,7 @@ FigureOutput figure8(CampaignReader& campaign) {
     FigureOutput f{8, {}, {}, {}};
     SceneData& d = campaign.scene(0.992, 1e-3);
     const auto big = response_of(campaign, d);
-    const auto small = response_of(campaign, d, "small_");
+    const auto small = response_of(campaign, d, StepSize::small);
     char big_label[64], small_label[64];
     std::snprintf(big_label, sizeof big_label, "dg/g = %g, scaling relation",
                   campaign.sizes().relative_step);

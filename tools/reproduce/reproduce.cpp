@@ -82,19 +82,10 @@ double campaign_events(const CampaignOptions& options) {
     return events;
 }
 
-std::string report(const CampaignOptions& options, const std::vector<FigureOutput>& figures,
-                   const std::vector<FigureOutput>& earlier) {
-    std::ostringstream md;
-    const ScaleSizes s = sizes_for(options.scale);
-    md << "# Reproduction of Wakou & Isobe: " << to_string(options.scale) << " scale\n\n";
-    if (options.scale == CampaignScale::preview)
-        md << "PREVIEW: N = " << s.particles << ", L = " << s.width
-           << " (the paper's N_z = 50, hence its Lambda for each r, in a narrower column) with "
-              "small ensembles ("
-           << s.stationary_realizations << " stationary realizations, " << s.step_realizations
-           << " step realizations per sign). Disagreements here may be finite-size or statistical; "
-              "the paper "
-              "scale decides.\n\n";
+// Which builds wrote the folder (any with uncommitted changes named), the seed and how errors
+// and agreement are decided.
+void report_provenance(std::ostringstream& md, const CampaignOptions& options,
+                       const ScaleSizes& s) {
     std::vector<std::string> written_by{version_string()};
     if (std::ifstream in(options.out + "/versions.json"); in) {
         const auto list = nlohmann::json::parse(in, nullptr, false);
@@ -120,6 +111,10 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
        << s.ladder_spacing
        << " c/g apart). Agreement: |ours - paper| < 3 errors for "
           "numbers; chi^2 p-value > 1e-3 for relations.\n\n";
+}
+
+// The paper's claims next to ours, one row each.
+void report_claims(std::ostringstream& md, const std::vector<FigureOutput>& figures) {
     md << "| figure | claim | paper | ours | error | agree | criterion "
           "|\n|---|---|---|---|---|---|---|\n";
     int agree = 0, total = 0;
@@ -135,6 +130,11 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
             ++total;
         }
     md << "\n" << agree << " of " << total << " claims agree.\n\n";
+}
+
+// What was taken from elsewhere than the realizations now in the folder.
+void report_kept(std::ostringstream& md, const std::vector<FigureOutput>& figures,
+                 const std::vector<FigureOutput>& earlier) {
     for (const FigureOutput& f : earlier) {
         const auto& provenance = f.data.value("provenance", nlohmann::json::object());
         md << "Figure " << f.figure
@@ -159,26 +159,35 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
           "kept from an earlier reduction of this folder (its figures/fig11.json; --keep-earlier: "
           "their realizations are incomplete in the folder now and no result of them is kept in "
           "their scene folders)");
-    if (options.report_only) {
-        // An interim report: say what it leaves out.
-        std::string missing;
-        for (int figure = 1; figure <= 11; ++figure) {
-            if (wants_figure(options.figures, figure) && !holds_figure(figures, figure))
-                missing += (missing.empty() ? "" : ", ") + std::to_string(figure);
-        }
-        md << "INTERIM (--report-only): reduced from the realizations present; ";
-        md << (!missing.empty() ? "not reduced, ensembles incomplete: figure(s) " + missing
-               : earlier.empty()
-                   ? std::string("every requested figure is complete")
-                   : std::string("every requested figure is reduced or kept from an earlier "
-                                 "reduction (above)"));
-        for (const FigureOutput& f : figures)
-            if (f.data.contains("pending")) {
-                md << "; figure " << f.figure << " without r =";
-                for (const auto& r : f.data["pending"]) md << " " << r.get<double>();
-            }
-        md << ".\n\n";
+}
+
+// An interim report (--report-only) says what it leaves out.
+void report_interim(std::ostringstream& md, const CampaignOptions& options,
+                    const std::vector<FigureOutput>& figures,
+                    const std::vector<FigureOutput>& earlier) {
+    if (!options.report_only) return;
+    std::string missing;
+    for (int figure = 1; figure <= 11; ++figure) {
+        if (wants_figure(options.figures, figure) && !holds_figure(figures, figure))
+            missing += (missing.empty() ? "" : ", ") + std::to_string(figure);
     }
+    md << "INTERIM (--report-only): reduced from the realizations present; ";
+    md << (!missing.empty() ? "not reduced, ensembles incomplete: figure(s) " + missing
+           : earlier.empty()
+               ? std::string("every requested figure is complete")
+               : std::string("every requested figure is reduced or kept from an earlier "
+                             "reduction (above)"));
+    for (const FigureOutput& f : figures)
+        if (f.data.contains("pending")) {
+            md << "; figure " << f.figure << " without r =";
+            for (const auto& r : f.data["pending"]) md << " " << r.get<double>();
+        }
+    md << ".\n\n";
+}
+
+// The figures and each scene's stationarity check.
+void report_scenes(std::ostringstream& md, const CampaignOptions& options,
+                   const std::vector<FigureOutput>& figures) {
     md << "Figures: ";
     for (const FigureOutput& f : figures)
         md << "[fig" << f.figure << "](fig" << f.figure << ".png) ";
@@ -202,6 +211,26 @@ std::string report(const CampaignOptions& options, const std::vector<FigureOutpu
                       b.check_attempts, b.check_attempts > 1 ? "s" : "");
         md << line;
     }
+}
+
+std::string report(const CampaignOptions& options, const std::vector<FigureOutput>& figures,
+                   const std::vector<FigureOutput>& earlier) {
+    std::ostringstream md;
+    const ScaleSizes s = sizes_for(options.scale);
+    md << "# Reproduction of Wakou & Isobe: " << to_string(options.scale) << " scale\n\n";
+    if (options.scale == CampaignScale::preview)
+        md << "PREVIEW: N = " << s.particles << ", L = " << s.width
+           << " (the paper's N_z = 50, hence its Lambda for each r, in a narrower column) with "
+              "small ensembles ("
+           << s.stationary_realizations << " stationary realizations, " << s.step_realizations
+           << " step realizations per sign). Disagreements here may be finite-size or statistical; "
+              "the paper "
+              "scale decides.\n\n";
+    report_provenance(md, options, s);
+    report_claims(md, figures);
+    report_kept(md, figures, earlier);
+    report_interim(md, options, figures, earlier);
+    report_scenes(md, options, figures);
     return md.str();
 }
 
@@ -346,40 +375,105 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     return 0;
 }
 
-int run(int argc, char** argv, int rank, int ranks, const std::function<void()>& barrier,
-        const std::function<double(double)>& sum_over_ranks) {
-    CLI::App app{"Reproduce the figures and claims of Wakou & Isobe"};
+// The command line: the campaign's options and what to do with it.
+struct CommandLine {
     std::string scale = "preview", out = "reproduce_out";
     std::vector<int> figures;
     CampaignOptions options;
-    app.add_option("--scale", scale,
+    bool no_plots = false, keep_earlier = false, status = false, allow_dirty = false;
+};
+
+std::optional<int> parse_command_line(int argc, char** argv, CommandLine& c) {
+    CLI::App app{"Reproduce the figures and claims of Wakou & Isobe"};
+    app.add_option("--scale", c.scale,
                    "preview (< 30 min on 2 cores), paper, or tiny (seconds, for tests)")
         ->check(CLI::IsMember({"preview", "paper", "tiny"}));
-    app.add_option("--figure", figures, "figure number 1..11 (repeatable; default all)")
+    app.add_option("--figure", c.figures, "figure number 1..11 (repeatable; default all)")
         ->check(CLI::Range(1, 11));
-    app.add_option("--out", out, "campaign folder (resumes what is in it)");
-    app.add_option("--threads", options.threads, "OpenMP threads per process")
+    app.add_option("--out", c.out, "campaign folder (resumes what is in it)");
+    app.add_option("--threads", c.options.threads, "OpenMP threads per process")
         ->check(CLI::Range(1, 1024));
-    app.add_option("--seed", options.seed, "seed of every stream");
-    bool no_plots = false, keep_earlier = false, status = false, allow_dirty = false;
-    app.add_flag("--quiet", options.quiet, "no progress on stderr");
+    app.add_option("--seed", c.options.seed, "seed of every stream");
+    app.add_flag("--quiet", c.options.quiet, "no progress on stderr");
     program::add_version_flag(app);
-    app.add_flag("--no-plots", no_plots, "write the JSON and REPORT.md only");
-    app.add_flag("--report-only", options.report_only,
+    app.add_flag("--no-plots", c.no_plots, "write the JSON and REPORT.md only");
+    app.add_flag("--report-only", c.options.report_only,
                  "run nothing: reduce the realizations present (an interim report; figures with "
                  "incomplete ensembles are left out, Fig. 11 keeps the complete restitutions)");
-    app.add_flag("--keep-earlier", keep_earlier,
+    app.add_flag("--keep-earlier", c.keep_earlier,
                  "with --report-only: a requested figure that cannot be reduced keeps the "
                  "figN.json and claims an earlier reduction wrote into the folder (REPORT.md "
                  "names it)");
-    app.add_flag("--allow-dirty", allow_dirty,
+    app.add_flag("--allow-dirty", c.allow_dirty,
                  "let a build with uncommitted changes write into a paper-scale campaign "
                  "(REPORT.md names its version)");
-    app.add_flag("--status", status,
+    app.add_flag("--status", c.status,
                  "run nothing: print what is done and what is left of the campaign in --out, "
                  "per scene, with the events left and the hours they take at the planning rate "
                  "on --threads threads");
-    if (const auto code = program::parse(app, argc, argv, "reproduce")) return *code;
+    return program::parse(app, argc, argv, "reproduce");
+}
+
+// A campaign folder belongs to one scale and seed: mixing would silently combine ensembles.
+void check_stamp(const std::string& stamp_path, const nlohmann::json& stamp) {
+    if (!std::filesystem::exists(stamp_path)) return;
+    std::ifstream in(stamp_path);
+    const auto existing = nlohmann::json::parse(in, nullptr, false);
+    // A value that did not parse compares neither equal nor unequal: test it first.
+    if (existing.is_discarded())
+        throw ConfigError(stamp_path +
+                          ": not a campaign stamp (not valid JSON); repair it or choose another "
+                          "--out");
+    if (existing != stamp)
+        throw ConfigError(stamp_path + " holds a campaign with " + existing.dump() +
+                          "; --scale/--seed must match it (or choose another --out)");
+}
+
+// A campaign resumed by another build mixes that build's realizations in: keep the list.
+void record_version(const std::string& out) {
+    const std::string versions_path = out + "/versions.json";
+    nlohmann::json versions = nlohmann::json::array();
+    if (std::ifstream in(versions_path); in) versions = nlohmann::json::parse(in, nullptr, false);
+    if (!versions.is_array()) versions = nlohmann::json::array();
+    if (std::find(versions.begin(), versions.end(), version_string()) == versions.end())
+        versions.push_back(version_string());
+    write_file_atomically(versions_path, versions.dump() + "\n");
+}
+
+// What the whole campaign costs at the planning rate, before it starts.
+void print_campaign_cost(const CampaignOptions& options, const std::string& scale,
+                         const std::vector<int>& figures, int ranks) {
+    const auto needs = campaign_needs(options.scale, figures);
+    const ScaleSizes s = sizes_for(options.scale);
+    double time_scales = 0, events = 0;
+    for (const SceneNeeds& n : needs) {
+        double scene_time_scales =
+            s.equilibration + 2 * s.check_window + (s.groups - 1) * s.ladder_spacing;
+        for (const auto& [kind, count] : realization_counts(n))
+            scene_time_scales +=
+                count * (s.decorrelation + record_samples(s, kind) / s.samples_per_time_scale);
+        time_scales += scene_time_scales;
+        events += scene_time_scales * s.particles *
+                  guessed_events_per_time_scale(n.restitution, n.gravity, s.particles / s.width);
+    }
+    const double cpu_seconds = events / events_per_thread_second(options.scale);
+    std::fprintf(stderr,
+                 "[reproduce] %s scale: %zu scenes, %.3g c/g of simulated time, ~%.2g events, "
+                 "estimated %.2g CPU hours for the whole campaign (%.2g h of wall time on %d "
+                 "threads x %d ranks; the ETA below counts what is left)\n",
+                 scale.c_str(), needs.size(), time_scales, events, cpu_seconds / 3600,
+                 cpu_seconds / 3600 / (options.threads * ranks), options.threads, ranks);
+}
+
+int run(int argc, char** argv, int rank, int ranks, const std::function<void()>& barrier,
+        const std::function<double(double)>& sum_over_ranks) {
+    CommandLine c;
+    if (const auto code = parse_command_line(argc, argv, c)) return *code;
+    CampaignOptions& options = c.options;
+    const std::string &scale = c.scale, &out = c.out;
+    const std::vector<int>& figures = c.figures;
+    const bool no_plots = c.no_plots, keep_earlier = c.keep_earlier, status = c.status,
+               allow_dirty = c.allow_dirty;
     options.scale = scale == "paper"  ? CampaignScale::paper
                     : scale == "tiny" ? CampaignScale::tiny
                                       : CampaignScale::preview;
@@ -389,25 +483,9 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     options.ranks = ranks;
     options.barrier = barrier;
     options.sum_over_ranks = sum_over_ranks;
-    // A campaign folder belongs to one scale and seed: mixing would silently combine ensembles.
     const std::string stamp_path = out + "/campaign.json";
     const nlohmann::json stamp{{"scale", scale}, {"seed", options.seed}};
-    if (std::filesystem::exists(stamp_path)) {
-        std::ifstream in(stamp_path);
-        const auto existing = nlohmann::json::parse(in, nullptr, false);
-        // A value that did not parse compares neither equal nor unequal: test it first.
-        if (existing.is_discarded()) {
-            std::cerr << "reproduce: " << stamp_path
-                      << ": not a campaign stamp (not valid JSON); repair it or choose another "
-                         "--out\n";
-            return 2;
-        }
-        if (existing != stamp) {
-            std::cerr << "reproduce: " << stamp_path << " holds a campaign with " << existing.dump()
-                      << "; --scale/--seed must match it (or choose another --out)\n";
-            return 2;
-        }
-    }
+    check_stamp(stamp_path, stamp);
     if (!status)
         if (const auto refusal = dirty_tree_refusal(options.scale, version_string(), allow_dirty))
             throw ConfigError(*refusal);
@@ -443,39 +521,9 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     barrier();
     if (rank == 0) {
         write_file_atomically(stamp_path, stamp.dump() + "\n");
-        // A campaign resumed by another build mixes that build's realizations in: keep the list.
-        const std::string versions_path = out + "/versions.json";
-        nlohmann::json versions = nlohmann::json::array();
-        if (std::ifstream in(versions_path); in)
-            versions = nlohmann::json::parse(in, nullptr, false);
-        if (!versions.is_array()) versions = nlohmann::json::array();
-        if (std::find(versions.begin(), versions.end(), version_string()) == versions.end())
-            versions.push_back(version_string());
-        write_file_atomically(versions_path, versions.dump() + "\n");
+        record_version(out);
     }
-    if (!options.quiet && rank == 0) {
-        const auto needs = campaign_needs(options.scale, figures);
-        const ScaleSizes s = sizes_for(options.scale);
-        double time_scales = 0, events = 0;
-        for (const SceneNeeds& n : needs) {
-            double scene_time_scales =
-                s.equilibration + 2 * s.check_window + (s.groups - 1) * s.ladder_spacing;
-            for (const auto& [kind, count] : realization_counts(n))
-                scene_time_scales +=
-                    count * (s.decorrelation + record_samples(s, kind) / s.samples_per_time_scale);
-            time_scales += scene_time_scales;
-            events +=
-                scene_time_scales * s.particles *
-                guessed_events_per_time_scale(n.restitution, n.gravity, s.particles / s.width);
-        }
-        const double cpu_seconds = events / events_per_thread_second(options.scale);
-        std::fprintf(stderr,
-                     "[reproduce] %s scale: %zu scenes, %.3g c/g of simulated time, ~%.2g events, "
-                     "estimated %.2g CPU hours for the whole campaign (%.2g h of wall time on %d "
-                     "threads x %d ranks; the ETA below counts what is left)\n",
-                     scale.c_str(), needs.size(), time_scales, events, cpu_seconds / 3600,
-                     cpu_seconds / 3600 / (options.threads * ranks), options.threads, ranks);
-    }
+    if (!options.quiet && rank == 0) print_campaign_cost(options, scale, figures, ranks);
     const CampaignTotals totals = run_campaign(options);
     if (rank != 0) return 0;
     return write_outputs(options, &totals, figures, no_plots);
