@@ -23,7 +23,7 @@ json wall_rates(const RunSet& set) {
     if (collisions.size() < 2) return nullptr;
     auto both = [](const std::vector<double>& v) {
         const analysis::MeanAndError m = analysis::mean_and_standard_error(v);
-        return value_and_error(m.mean, m.standard_error);
+        return value_and_error(m.mean, m.error);
     };
     return {{"source", "this_run of each stationary run, per unit time"},
             {"bottom_wall_collision_rate", both(collisions)},

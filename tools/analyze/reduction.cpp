@@ -70,7 +70,7 @@ std::size_t cut_to_segments(std::vector<Realization>& runs, std::size_t segments
     return segment;
 }
 
-void set_kinetic(Reduction& out, const verify::MeanError& kinetic) {
+void set_kinetic(Reduction& out, const verify::MeanAndError& kinetic) {
     out.kinetic = kinetic;
     out.c = analysis::thermal_velocity(kinetic.mean);
     out.c_error = out.c * kinetic.error / (2.0 * kinetic.mean);
@@ -109,7 +109,7 @@ void kinetic_from_steps(Reduction& out, const RunSet& set) {
         means.push_back(sum / static_cast<double>(k));
     }
     const analysis::MeanAndError m = analysis::mean_and_standard_error(means);
-    set_kinetic(out, {m.mean, m.standard_error});
+    set_kinetic(out, {m.mean, m.error});
 }
 
 // The protocol of the steps: dg, the records' length and the integration window.

@@ -64,7 +64,7 @@ struct Reduction {
     std::size_t segment = 0; // samples of a Hann segment
     std::optional<verify::StationaryMeasurement> stationary;
     std::optional<analysis::SpectrumEstimate> spectrum_k; // of dK/mg
-    verify::MeanError kinetic; // K_bar (for c): over groups, or the pre-step samples over runs
+    verify::MeanAndError kinetic; // K_bar (for c): over groups, or the pre-step samples over runs
     double c = 0.0, c_error = 0.0, time_scale = 0.0; // c, its error, c/g
     double band_low = 0.0, band_high = 0.0;          // of the fits [1/tau]
     std::optional<StepReduction> step;

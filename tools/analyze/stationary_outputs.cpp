@@ -73,7 +73,7 @@ std::string profile_table(const std::vector<const RunDirectory*>& runs, const st
             if (values.size() >= 2) {
                 const analysis::MeanAndError m = analysis::mean_and_standard_error(values);
                 mean[i] = m.mean;
-                error[i] = m.standard_error;
+                error[i] = m.error;
             } else if (values.size() == 1) {
                 mean[i] = values.front();
             }
@@ -95,7 +95,7 @@ std::optional<analysis::LangevinFit> fit_spectrum(AnalysisOutput& out, const Red
                                                   std::vector<double>& used) {
     const analysis::SpectrumEstimate& spectrum = r.stationary->spectrum;
     const analysis::ScaleFactors scales = scale_factors(r);
-    const verify::MeanError& teff = r.stationary->temperature;
+    const verify::MeanAndError& teff = r.stationary->temperature;
     std::vector<double> w, s, se;
     used.assign(spectrum.power.size(), 0.0);
     for (std::size_t k = spectrum.first_reliable_bin; k < spectrum.power.size();

@@ -19,7 +19,7 @@
 
 namespace gfdr::reproduce {
 
-using verify::MeanError;
+using verify::MeanAndError;
 using verify::Realization;
 
 struct SceneData {
@@ -28,11 +28,11 @@ struct SceneData {
     Scene scene; // stationary scene with the campaign's sample interval
     std::map<RealizationKind, std::vector<Realization>> runs; // by kind
     // Long-time averages over the rungs of the master trajectory (blocks of ladder_spacing c/g).
-    MeanError block_kinetic, block_com_kinetic, block_height;
+    MeanAndError block_kinetic, block_com_kinetic, block_height;
     // From the stationary realizations (if the figures need them).
     verify::StationaryMeasurement stationary;
-    double c = 0.0;        // thermal velocity
-    MeanError com_kinetic; // K_COMz = T_eff / 2
+    double c = 0.0;           // thermal velocity
+    MeanAndError com_kinetic; // K_COMz = T_eff / 2
     bool ensembles_loaded = false;
     // The FDR's chi'' through each step ensemble's window (by step size), computed once.
     std::map<StepSize, std::optional<verify::WindowedPredictions>> predictions;

@@ -35,9 +35,12 @@ RealizationKind realization_kind(const std::string& name) {
 
 RealizationKind step_kind(StepSize size, bool plus) {
     switch (size) {
-    case StepSize::small: return plus ? RealizationKind::small_plus : RealizationKind::small_minus;
-    case StepSize::large: return plus ? RealizationKind::large_plus : RealizationKind::large_minus;
-    case StepSize::main: break;
+    case StepSize::small:
+        return plus ? RealizationKind::small_plus : RealizationKind::small_minus;
+    case StepSize::large:
+        return plus ? RealizationKind::large_plus : RealizationKind::large_minus;
+    case StepSize::main:
+        break;
     }
     return plus ? RealizationKind::plus : RealizationKind::minus;
 }
@@ -45,13 +48,17 @@ RealizationKind step_kind(StepSize size, bool plus) {
 std::optional<StepSize> step_size(RealizationKind kind) {
     switch (kind) {
     case RealizationKind::plus:
-    case RealizationKind::minus: return StepSize::main;
+    case RealizationKind::minus:
+        return StepSize::main;
     case RealizationKind::small_plus:
-    case RealizationKind::small_minus: return StepSize::small;
+    case RealizationKind::small_minus:
+        return StepSize::small;
     case RealizationKind::large_plus:
-    case RealizationKind::large_minus: return StepSize::large;
+    case RealizationKind::large_minus:
+        return StepSize::large;
     case RealizationKind::rung:
-    case RealizationKind::stationary: break;
+    case RealizationKind::stationary:
+        break;
     }
     return std::nullopt;
 }

@@ -9,11 +9,10 @@ std::vector<std::vector<StageTask>> plan_stages(const std::vector<SceneWork>& sc
     std::vector<std::size_t> order;
     for (std::size_t k = 0; k < scenes.size(); ++k)
         if (scenes[k].master || scenes[k].realizations > 0) order.push_back(k);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return scenes[a].cost < scenes[b].cost;
-    });
-    const bool masters_only = std::all_of(order.begin(), order.end(),
-                                          [&](std::size_t k) { return scenes[k].realizations == 0; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return scenes[a].cost < scenes[b].cost; });
+    const bool masters_only = std::all_of(
+        order.begin(), order.end(), [&](std::size_t k) { return scenes[k].realizations == 0; });
     if (masters_only) std::reverse(order.begin(), order.end());
     const std::size_t workers = masters_only ? order.size() : threads;
     std::vector<bool> ready(order.size());

@@ -55,7 +55,7 @@ std::vector<double> bin_edges(std::size_t bins, double width) {
 }
 
 // Bin b's mean density over realizations, with its error.
-MeanError bin_mean(const std::vector<std::vector<double>>& rows, std::size_t b) {
+MeanAndError bin_mean(const std::vector<std::vector<double>>& rows, std::size_t b) {
     std::vector<double> column;
     for (const auto& row : rows) column.push_back(row[b]);
     return mean_error(column);
@@ -158,7 +158,7 @@ Table dilute_profile_table(const DiluteColumn& column) {
     const auto ideal = hydrostatic_bin_density(scene.particles / scene.width, 1.0, dilute_gravity,
                                                column.edges, true);
     for (std::size_t b = 0; b < column.bins; ++b) {
-        const MeanError m = bin_mean(column.densities, b);
+        const MeanAndError m = bin_mean(column.densities, b);
         table.rows.push_back({(b + 0.5) * scene.profile_bin_width, m.mean, m.error, ideal[b]});
     }
     return table;
@@ -216,7 +216,7 @@ DenseComparison compare_dense_profile(const DenseColumn& column) {
                         {},
                         {}};
     for (std::size_t b = 0; b < bins; ++b) {
-        const MeanError m = bin_mean(densities, b);
+        const MeanAndError m = bin_mean(densities, b);
         const double z = (b + 0.5) * scene.profile_bin_width;
         const double zscore = (m.mean - predicted[b]) / m.error;
         out.table.rows.push_back({z, m.mean, m.error, predicted[b], predicted_ideal[b], zscore});

@@ -16,7 +16,7 @@ namespace gfdr::verify {
 namespace {
 
 struct Measured {
-    MeanError kinetic, com;
+    MeanAndError kinetic, com;
     std::vector<double> vx2_z, vz2_z;         // worst-case inputs: z-scores per height bin
     std::vector<double> vx_hist_z, vz_hist_z; // z-scores per velocity bin
     Table heights{"equipartition_by_height",
@@ -83,7 +83,7 @@ void measure_heights(Measured& m, const std::vector<Realization>& runs, double e
             }
         }
         if (!enough) continue;
-        const MeanError x = mean_error(vx2), z = mean_error(vz2);
+        const MeanAndError x = mean_error(vx2), z = mean_error(vz2);
         m.vx2_z.push_back((x.mean - expected_vx2) / x.error);
         m.vz2_z.push_back((z.mean - expected_vz2) / z.error);
         m.heights.rows.push_back(
@@ -104,7 +104,7 @@ void measure_velocities(Measured& m, const std::vector<Realization>& runs, doubl
             px.push_back(r.vx_histogram[b] / total_x);
             pz.push_back(r.vz_histogram[b] / total_z);
         }
-        const MeanError x = mean_error(px), z = mean_error(pz);
+        const MeanAndError x = mean_error(px), z = mean_error(pz);
         const double expected_x = gaussian_bin_probability(low, high, expected_vx2);
         const double expected_z = gaussian_bin_probability(low, high, expected_vz2);
         if (x.error > 0 && expected_x > 1e-4)

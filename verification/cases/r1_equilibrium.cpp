@@ -208,7 +208,7 @@ std::vector<Check> checks(const Measured& m, const FdrTemperatureFit& t, const D
         return analysis::fdr_band_statistic(m.matched(temperature, true), m.omega_low, m.omega_high,
                                             m.stride);
     };
-    const MeanError& t_eff = m.stationary.temperature;
+    const MeanAndError& t_eff = m.stationary.temperature;
     char note[512];
     std::snprintf(note, sizeof note,
                   "least-chi2 fit over the band; error: delete-one-group jackknife of both sides "

@@ -107,8 +107,8 @@ double pooled_ratio(const Curve& other, const Curve& reference,
 // The pooled ratio with its error: the two ensembles are independent, each one's jackknife
 // over its realizations carries the correlations between its bins (every bin of a realization
 // shares its record) and with its own K and K_COMz in the normalisation.
-MeanError ratio_with_error(const Ensemble& other, const Ensemble& reference,
-                           const std::vector<std::size_t>& bins, int exponent) {
+MeanAndError ratio_with_error(const Ensemble& other, const Ensemble& reference,
+                              const std::vector<std::size_t>& bins, int exponent) {
     const std::size_t all = other.power.size() + reference.power.size();
     const Curve a = scaled_spectrum(other, all, exponent),
                 b = scaled_spectrum(reference, all, exponent);
@@ -138,7 +138,7 @@ std::vector<Check> amplitude_checks(const std::vector<Ensemble>& ensembles, doub
     std::vector<Check> checks;
     for (const int exponent : {3, 2})
         for (const std::size_t other : {0u, 2u}) {
-            const MeanError ratio = ratio_with_error(ensembles[other], middle, bins, exponent);
+            const MeanAndError ratio = ratio_with_error(ensembles[other], middle, bins, exponent);
             const std::string pair = other == 0 ? "g = 0.005 / 0.01" : "g = 0.02 / 0.01";
             checks.push_back({exponent == 3
                                   ? "S_hat amplitude " + pair + " = 1 (pooled over omega_hat)"
@@ -161,7 +161,7 @@ struct Scaled {
     std::vector<double> response_omega_hat, chi_real, chi_real_error, chi_imag, chi_imag_error,
         chi_raw, chi_raw_error;
     std::vector<double> omega_hat, s_hat, s_hat_error, s_raw, s_raw_error;
-    MeanError kinetic, height, com;
+    MeanAndError kinetic, height, com;
 };
 
 // c/g with c = (2 K/m)^1/2 at K = k_B T0, known before any measurement: it sets each g's

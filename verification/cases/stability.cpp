@@ -68,7 +68,7 @@ CaseResult stability(const CaseOptions& options) {
 
     // With the TC guard: K for t_c = 1e-6 and 1e-5 (default), from independent realizations.
     const int realizations = full ? 512 : 128;
-    std::vector<MeanError> kinetic;
+    std::vector<MeanAndError> kinetic;
     for (const double tc : {1e-6, 1e-5}) {
         Scene scene = collapsing;
         scene.tc_model_time = tc;

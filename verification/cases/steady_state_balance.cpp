@@ -50,7 +50,7 @@ constexpr int fit_bins = 24, fit_degree = 3, check_bins = 29, check_degree = 4;
 constexpr double wrong_temperature = 0.97, wrong_weight = 1.02;
 
 struct ContactMeasurement {
-    MeanError density, density_bias, stress, stress_bias, wall_rate;
+    MeanAndError density, density_bias, stress, stress_bias, wall_rate;
 };
 
 // Per realization: profile[b] over the bins used, for density (true) or kinetic stress.
@@ -68,7 +68,7 @@ std::vector<std::vector<double>> near_wall(const std::vector<Realization>& runs,
 }
 
 // The contact value of each realization's profile, and the quartic's minus the cubic's.
-std::pair<MeanError, MeanError> contact_value(const std::vector<std::vector<double>>& rows) {
+std::pair<MeanAndError, MeanAndError> contact_value(const std::vector<std::vector<double>>& rows) {
     const auto fit = extrapolation_weights(fit_bins, fit_degree);
     const auto check = extrapolation_weights(check_bins, check_degree);
     std::vector<double> values, biases;
@@ -98,7 +98,7 @@ ContactMeasurement measure_contact(const std::vector<Realization>& runs) {
 }
 
 // Systematic of an extrapolation: its estimated bias and that estimate's error.
-double systematic(const MeanError& bias) {
+double systematic(const MeanAndError& bias) {
     return std::fabs(bias.mean) + bias.error;
 }
 
@@ -119,7 +119,7 @@ Table near_wall_table(const std::vector<Realization>& runs, const std::string& l
             n.push_back(density[k][b]);
             s.push_back(stress[k][b]);
         }
-        const MeanError mn = mean_error(n), ms = mean_error(s);
+        const MeanAndError mn = mean_error(n), ms = mean_error(s);
         table.rows.push_back({0.5 + (b + 0.5) * bin_width, mn.mean, mn.error, ms.mean, ms.error});
     }
     return table;
@@ -137,7 +137,7 @@ std::string bookkeeping_note(const std::vector<Realization>& runs, const std::st
         dissipated.push_back((r.books_end.dissipated_energy - r.books_start.dissipated_energy) /
                              span);
     }
-    auto text = [](const MeanError& m) {
+    auto text = [](const MeanAndError& m) {
         return std::to_string(m.mean) + " +- " + std::to_string(m.error);
     };
     return label + " bookkeeping (identities, not claims): wall force " + text(mean_error(force)) +

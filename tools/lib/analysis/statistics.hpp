@@ -15,7 +15,7 @@ namespace gfdr::analysis {
 
 struct MeanAndError {
     double mean = 0.0;
-    double standard_error = 0.0; // sample standard deviation / √n
+    double error = 0.0; // the standard error: sample standard deviation / √n
     std::size_t samples = 0;
 };
 // Needs ≥ 2 values (throws std::invalid_argument otherwise).

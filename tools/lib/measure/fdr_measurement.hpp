@@ -14,7 +14,7 @@ namespace gfdr::verify {
 struct StationaryMeasurement {
     analysis::SpectrumEstimate spectrum;       // of Z (per realization kept)
     std::vector<double> effective_temperature; // M <V_z^2> per realization
-    MeanError kinetic, temperature, height;    // K, T_eff, Z over realizations
+    MeanAndError kinetic, temperature, height; // K, T_eff, Z over realizations
     std::vector<double> height_groups;         // each group's mean Z (height's values)
     std::vector<double> kinetic_groups;        // each group's mean K (kinetic's values)
     double events = 0.0;

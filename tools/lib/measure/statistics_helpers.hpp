@@ -4,6 +4,8 @@
 
 #include "check.hpp"
 
+#include "analysis/statistics.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -12,17 +14,17 @@
 
 namespace gfdr::verify {
 
-struct MeanError {
-    double mean = 0.0, error = 0.0;
-};
+using analysis::MeanAndError;
 
-inline MeanError mean_error(const std::vector<double>& values) {
+// The mean and its standard error. Unlike analysis::mean_and_standard_error it sums v / n term by
+// term (the verify cases' numbers were made so) and gives NaN, not an exception, below 2 values.
+inline MeanAndError mean_error(const std::vector<double>& values) {
     const double n = static_cast<double>(values.size());
     double mean = 0.0;
     for (double v : values) mean += v / n;
     double variance = 0.0;
     for (double v : values) variance += (v - mean) * (v - mean) / (n - 1.0);
-    return {mean, std::sqrt(variance / n)};
+    return {mean, std::sqrt(variance / n), values.size()};
 }
 
 // Solves a x = b (a: n x n, row-major) by Gaussian elimination with partial pivoting.

@@ -38,8 +38,7 @@ TEST(Staging, MastersFillTheThreadsThenEachSceneRunsBesideTheNextMaster) {
 }
 
 TEST(Staging, ADoneMasterLetsItsRealizationsStartAtOnce) {
-    EXPECT_EQ(text(plan_stages({{false, 2, 1.0}, {true, 1, 2.0}}, 4)),
-              Stages({"B a0 a1", "b0"}));
+    EXPECT_EQ(text(plan_stages({{false, 2, 1.0}, {true, 1, 2.0}}, 4)), Stages({"B a0 a1", "b0"}));
 }
 
 TEST(Staging, ScenesWithNothingLeftHaveNoTask) {

@@ -20,7 +20,7 @@ TEST(Statistics, MeanAndStandardError) {
     const std::vector<double> v{1.0, 2.0, 3.0, 4.0};
     const MeanAndError m = mean_and_standard_error(v);
     EXPECT_DOUBLE_EQ(m.mean, 2.5);
-    EXPECT_TRUE(within(m.standard_error, std::sqrt(5.0 / 3.0 / 4.0), 1e-15, "σ/√n"));
+    EXPECT_TRUE(within(m.error, std::sqrt(5.0 / 3.0 / 4.0), 1e-15, "σ/√n"));
     EXPECT_THROW(mean_and_standard_error(std::vector<double>{1.0}), std::invalid_argument);
 }
 
@@ -32,7 +32,7 @@ TEST(Statistics, JackknifeOfTheMeanIsItsStandardError) {
     for (const double x : v) sum += x;
     std::vector<double> delete_one;
     for (const double x : v) delete_one.push_back((sum - x) / (v.size() - 1.0));
-    const double standard_error = mean_and_standard_error(v).standard_error;
+    const double standard_error = mean_and_standard_error(v).error;
     EXPECT_TRUE(within(std::sqrt(jackknife_variance(delete_one)), standard_error, 1e-14,
                        "jackknife of the mean"));
     EXPECT_THROW(jackknife_variance(std::vector<double>{1.0}), std::invalid_argument);
@@ -147,7 +147,7 @@ TEST(Statistics, HotellingJackknifeOfOneValueIsTheTTest) {
     const MeanAndError m = mean_and_standard_error(values);
     const JointTest test =
         hotelling_jackknife(std::vector<double>{m.mean}, delete_one_means(groups));
-    const double t = m.mean / m.standard_error;
+    const double t = m.mean / m.error;
     EXPECT_TRUE(within(test.t_square, t * t, 1e-12, "T^2 = t^2"));
     EXPECT_TRUE(
         within(test.p_value, 2.0 * gsl_cdf_tdist_Q(std::fabs(t), 5.0), 1e-10, "p of the t-test"));

@@ -86,19 +86,18 @@ TEST(Synthetic, StationaryMomentsMatchTheClosedForms) {
         const MeanAndError zz = mean_and_standard_error(m.zz), vv = mean_and_standard_error(m.vv),
                            zv = mean_and_standard_error(m.zv),
                            lz = mean_and_standard_error(m.lag_zz);
-        EXPECT_TRUE(z_within(zz.mean, height_variance(o), zz.standard_error, kZThreshold, "<δZ²>"));
-        EXPECT_TRUE(
-            z_within(vv.mean, velocity_variance(o), vv.standard_error, kZThreshold, "<V²>"));
-        EXPECT_TRUE(z_within(zv.mean, 0.0, zv.standard_error, kZThreshold, "<δZ V>"));
-        EXPECT_TRUE(z_within(lz.mean, height_autocovariance(o, lag * dt), lz.standard_error,
-                             kZThreshold, "<δZ(0)δZ(7Δ)>"));
+        EXPECT_TRUE(z_within(zz.mean, height_variance(o), zz.error, kZThreshold, "<δZ²>"));
+        EXPECT_TRUE(z_within(vv.mean, velocity_variance(o), vv.error, kZThreshold, "<V²>"));
+        EXPECT_TRUE(z_within(zv.mean, 0.0, zv.error, kZThreshold, "<δZ V>"));
+        EXPECT_TRUE(z_within(lz.mean, height_autocovariance(o, lag * dt), lz.error, kZThreshold,
+                             "<δZ(0)δZ(7Δ)>"));
         // Power: the same data exclude a 5% wrong Ω (variance 10% off) and a 5% wrong K_COMz.
         LangevinOscillator wrong = o;
         wrong.angular_frequency *= 1.05;
-        EXPECT_FALSE(z_within(zz.mean, height_variance(wrong), zz.standard_error, kZThreshold));
+        EXPECT_FALSE(z_within(zz.mean, height_variance(wrong), zz.error, kZThreshold));
         wrong = o;
         wrong.com_kinetic_energy *= 1.05;
-        EXPECT_FALSE(z_within(vv.mean, velocity_variance(wrong), vv.standard_error, kZThreshold));
+        EXPECT_FALSE(z_within(vv.mean, velocity_variance(wrong), vv.error, kZThreshold));
     }
 }
 
@@ -119,11 +118,10 @@ TEST(Synthetic, StepResponseMeanMatchesTheClosedForm) {
         for (const auto& h : heights) at_k.push_back(h[k]);
         const MeanAndError m = mean_and_standard_error(at_k);
         const double t = k * dt;
-        EXPECT_TRUE(z_within(m.mean, step_response_mean(after, delta_g, t), m.standard_error,
-                             kZThreshold, "<δZ>_t at t=" + std::to_string(t)));
+        EXPECT_TRUE(z_within(m.mean, step_response_mean(after, delta_g, t), m.error, kZThreshold,
+                             "<δZ>_t at t=" + std::to_string(t)));
         // Power: a 25% larger step (z ≈ 5 once relaxed, t ≳ 9) is excluded at the late times.
-        if (!z_within(m.mean, step_response_mean(after, 1.25 * delta_g, t), m.standard_error,
-                      kZThreshold))
+        if (!z_within(m.mean, step_response_mean(after, 1.25 * delta_g, t), m.error, kZThreshold))
             ++rejected;
     }
     EXPECT_GE(rejected, 3);

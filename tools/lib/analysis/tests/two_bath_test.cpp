@@ -199,18 +199,18 @@ TEST(TwoBathSynthetic, MomentsAndStepMeanMatchTheClosedForms) {
     }
     for (std::size_t k : {std::size_t{0}, std::size_t{3}, std::size_t{10}, samples - 1}) {
         const auto l = mean_and_standard_error(lag[k]);
-        EXPECT_TRUE(z_within(l.mean, c[k], l.standard_error, kZThreshold, "<x0 xk>"));
+        EXPECT_TRUE(z_within(l.mean, c[k], l.error, kZThreshold, "<x0 xk>"));
         const auto h = mean_and_standard_error(height[k]);
         if (k > 0) {
-            EXPECT_TRUE(z_within(h.mean, mean[k], h.standard_error, kZThreshold, "<x>_t"));
+            EXPECT_TRUE(z_within(h.mean, mean[k], h.error, kZThreshold, "<x>_t"));
         }
     }
     const auto v = mean_and_standard_error(velocity2);
-    EXPECT_TRUE(z_within(v.mean, t_eff, v.standard_error, kZThreshold, "M <v^2>"));
+    EXPECT_TRUE(z_within(v.mean, t_eff, v.error, kZThreshold, "M <v^2>"));
     // Power: twice the force is told apart at the step's end (|z| above 3.29 + 3).
     const auto other = two_bath_step_mean(m, 2.0 * force, dt, samples);
     const auto h = mean_and_standard_error(height[samples - 1]);
-    EXPECT_GT(std::fabs(h.mean - other[samples - 1]) / h.standard_error, kZThreshold + 3.0);
+    EXPECT_GT(std::fabs(h.mean - other[samples - 1]) / h.error, kZThreshold + 3.0);
 }
 
 } // namespace

@@ -61,12 +61,11 @@ TEST(FdrChainCalibration, EquilibriumKappaIsUnbiased) {
     const Spread average = spread(kappa, z), p = spread(plus, z_plus), m = spread(minus, z_minus);
     std::printf("(a) %d seeds: kappa - 1 = %.5f +- %.5f (spread %.4f), rms z %.3f; +dg %.5f +- "
                 "%.5f, rms z %.3f; -dg %.5f +- %.5f, rms z %.3f\n",
-                seeds, average.value.mean - 1.0, average.value.standard_error,
-                average.value.standard_error * std::sqrt(seeds), average.z_rms, p.value.mean - 1.0,
-                p.value.standard_error, p.z_rms, m.value.mean - 1.0, m.value.standard_error,
-                m.z_rms);
+                seeds, average.value.mean - 1.0, average.value.error,
+                average.value.error * std::sqrt(seeds), average.z_rms, p.value.mean - 1.0,
+                p.value.error, p.z_rms, m.value.mean - 1.0, m.value.error, m.z_rms);
     EXPECT_LT(std::fabs(average.value.mean - 1.0), 0.005);
-    EXPECT_LE(3.0 * average.value.standard_error, 0.005);
+    EXPECT_LE(3.0 * average.value.error, 0.005);
     EXPECT_LT(average.z_rms, rms_high); // conservative: see rms_low
     for (const Spread& s : {p, m}) {
         EXPECT_GT(s.z_rms, rms_low);
@@ -103,11 +102,10 @@ TEST(FdrChainCalibration, TwoTemperatureKappaIsRecoveredBinByBin) {
     for (std::size_t b = 0; b < ratio.size(); ++b) {
         const Spread s = spread(ratio[b], z[b]);
         const double bias = s.value.mean / known[b] - 1.0;
-        const double error = s.value.standard_error / known[b];
+        const double error = s.value.error / known[b];
         std::printf("(b) omega_hat %.3f: known %.4f, chain %.4f +- %.4f (bias %+.4f +- %.4f "
                     "relative), rms z %.3f\n",
-                    omega_hat[b], known[b], s.value.mean, s.value.standard_error, bias, error,
-                    s.z_rms);
+                    omega_hat[b], known[b], s.value.mean, s.value.error, bias, error, s.z_rms);
         // The ratio of two noisy estimates is biased by O(relative error^2): at most ~2% on
         // the noisiest bins (relative error ~0.25); beyond 3.29 standard errors and 2% it fails.
         EXPECT_LT(std::fabs(bias), std::max(0.02, 3.29 * error)) << "bin " << b;
@@ -116,8 +114,8 @@ TEST(FdrChainCalibration, TwoTemperatureKappaIsRecoveredBinByBin) {
     }
     const Spread k = spread(kappa, kappa_z);
     std::printf("(b) %d seeds: kappa - fit of the closed form = %.5f +- %.5f, rms z %.3f\n", seeds,
-                k.value.mean, k.value.standard_error, k.z_rms);
-    EXPECT_LT(std::fabs(k.value.mean), std::max(0.005, 3.29 * k.value.standard_error));
+                k.value.mean, k.value.error, k.z_rms);
+    EXPECT_LT(std::fabs(k.value.mean), std::max(0.005, 3.29 * k.value.error));
     EXPECT_LT(k.z_rms, rms_high); // conservative: see rms_low
 }
 
@@ -139,12 +137,12 @@ TEST(FdrChainCalibration, ThePlusMinusAverageCancelsTheNonlinearity) {
                m = analysis::mean_and_standard_error(minus);
     std::printf("(c) %d seeds: +-dg kappa - 1 = %.5f +- %.5f; +dg %.4f +- %.4f (1/1.1 = %.4f); "
                 "-dg %.4f +- %.4f (1/0.9 = %.4f); split %.4f\n",
-                seeds, a.mean - 1.0, a.standard_error, p.mean, p.standard_error, 1.0 / 1.1, m.mean,
-                m.standard_error, 1.0 / 0.9, m.mean - p.mean);
+                seeds, a.mean - 1.0, a.error, p.mean, p.error, 1.0 / 1.1, m.mean, m.error,
+                1.0 / 0.9, m.mean - p.mean);
     EXPECT_LT(std::fabs(a.mean - 1.0), 0.005);
-    EXPECT_LT(std::fabs(p.mean - 1.0 / 1.1), std::max(0.005, 3.29 * p.standard_error));
-    EXPECT_LT(std::fabs(m.mean - 1.0 / 0.9), std::max(0.005, 3.29 * m.standard_error));
-    EXPECT_GT(std::fabs(p.mean - 1.0), 6.29 * p.standard_error); // power: +dg alone is not 1
+    EXPECT_LT(std::fabs(p.mean - 1.0 / 1.1), std::max(0.005, 3.29 * p.error));
+    EXPECT_LT(std::fabs(m.mean - 1.0 / 0.9), std::max(0.005, 3.29 * m.error));
+    EXPECT_GT(std::fabs(p.mean - 1.0), 6.29 * p.error); // power: +dg alone is not 1
 }
 
 } // namespace
