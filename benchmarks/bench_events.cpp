@@ -8,10 +8,9 @@
 // Each benchmark builds its engine, warms up (excluded from timing), then each iteration
 // advances the simulated clock by a fixed interval.
 //   bench_events --benchmark_format=json --benchmark_repetitions=5
+#include "benchmark_main.hpp"
 #include "reference_engine/engine.hpp"
 #include "reference_engine/scene.hpp"
-
-#include "reference_engine/run_info.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -176,12 +175,6 @@ const bool registered = [] {
 
 } // namespace
 
-// Google Benchmark's main, with the version of this build in the JSON's context.
 int main(int argc, char** argv) {
-    benchmark::AddCustomContext("gfdr_version", gfdr::version_string());
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
+    return gfdr::run_benchmarks(argc, argv);
 }

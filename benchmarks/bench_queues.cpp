@@ -9,11 +9,11 @@
 // update()), or per update in the replay (ns_per_event there: one top() plus its updates).
 // With N != 5000 the recorded increments model the same column scaled in N.
 //   bench_queues --benchmark_format=json --benchmark_min_time=0.5
+#include "benchmark_main.hpp"
 #include "reference_engine/calendar_queue.hpp"
 #include "reference_engine/engine.hpp"
 #include "reference_engine/event_queue.hpp"
 #include "reference_engine/recorded_workload.hpp"
-#include "reference_engine/run_info.hpp"
 #include "reference_engine/scene.hpp"
 
 #include <benchmark/benchmark.h>
@@ -216,12 +216,6 @@ const bool registered = [] {
 
 } // namespace
 
-// Google Benchmark's main, with the version of this build in the JSON's context.
 int main(int argc, char** argv) {
-    benchmark::AddCustomContext("gfdr_version", gfdr::version_string());
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
+    return gfdr::run_benchmarks(argc, argv);
 }
