@@ -65,9 +65,10 @@ inline std::pair<WelchT, WelchT> long_run_scores(const Scene& a, bool a_oracle, 
     return {welch_t(x.k, y.k), welch_t(x.z, y.z)};
 }
 
-// |t| threshold of the unit test: at Welch's ~18 degrees of freedom (two sets of 10 runs) the
-// two-sided tail beyond 5 is 9.3e-5 per score, 1.9e-4 for the pair (the spread over seeds is
-// measured by long_run_calibration_test, label calibration).
+// |t| threshold of the unit test: at Welch's ~14 degrees of freedom (two sets of 10 runs; 14.2
+// on average over the 200 seeds of long_run_calibration_test, label calibration, where t spread
+// as Student's: sd 1.14 for K, 1.06 for Z, against 1.08 +- 0.05) the two-sided tail beyond 5 is
+// 1.9e-4 per score, 3.7e-4 for the pair.
 constexpr double long_run_threshold = 5.0;
 
 } // namespace gfdr::test

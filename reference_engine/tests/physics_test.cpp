@@ -126,7 +126,7 @@ TEST(Oracle, ComparisonHasPower) {
 
 // Statistics over long runs agree between the fast engine and the oracle, each from its own
 // initial states (10 independent runs each: other trajectories, the same physics): Welch's t of
-// mean K and Z below 5, a false-failure rate of 1.9e-4 (long_run_statistics.hpp;
+// mean K and Z below 5, a false-failure rate of 3.7e-4 (long_run_statistics.hpp;
 // long_run_calibration_test measures the spread over 200 seeds). From one shared initial state
 // the two engines stayed on nearly one trajectory (t with sd 0.05-0.09 over 200 seeds); with
 // blocks of one run as errors the spread was 3-5 times the stated one.
