@@ -40,6 +40,7 @@ struct Case {
     double cell_size = 1.0; // 0: automatic
     gfdr::QueueKind queue = gfdr::QueueKind::calendar;
     std::vector<gfdr::SceneOverride> overrides = {}; // applied to scene_toml
+    double shell = 0.0; // > 0: the neighbour-list engine with this shell (cell_size unused)
 };
 
 // x z vx vz per line after '#' comment lines (make_stationary's format).
@@ -68,7 +69,8 @@ void run_case(benchmark::State& state, const Case& c) {
             ? gfdr::parse_scene(c.scene_toml, "<" + c.name + ">")
             : gfdr::load_scene(std::string(GFDR_SCENE_DIR) + "/" + c.scene_toml, c.overrides);
     scene.cell_size = c.cell_size;
-    const gfdr::EngineOptions options{false, c.queue};
+    const gfdr::EngineOptions options{
+        false, c.queue, c.shell > 0.0 ? gfdr::Neighbours::lists : gfdr::Neighbours::cells, c.shell};
     gfdr::Engine engine =
         c.stationary.empty()
             ? gfdr::Engine(scene, options)
@@ -87,6 +89,8 @@ void run_case(benchmark::State& state, const Case& c) {
     state.counters["events_per_collision"] = Counter(events / collisions);
     state.counters["cell_crossings_per_collision"] =
         Counter(static_cast<double>(after.cell_crossings - before.cell_crossings) / collisions);
+    state.counters["shell_exits_per_collision"] =
+        Counter(static_cast<double>(after.shell_exits - before.shell_exits) / collisions);
     state.counters["bytes_per_disk"] =
         Counter(static_cast<double>(engine.memory_bytes()) / scene.particles);
 }
@@ -145,6 +149,49 @@ std::vector<Case> all_cases() {
              std::vector<std::pair<double, double>>{{0.1, 1.5}, {0.15, 1.0}})
             cases.push_back({"box_phi" + number(phi) + suffix, closed_box(5000, phi, 100.0), true,
                              "", 20.0, interval, cell});
+    }
+    // The neighbour-list engine against cells: the same columns and boxes at several shells.
+    for (const double shell : {0.2, 0.4, 0.8, 1.6}) {
+        const std::string suffix = "/lists:" + number(shell);
+        auto column = [&](const std::string& name, const std::string& toml, double interval) {
+            cases.push_back({name + suffix,
+                             toml,
+                             false,
+                             name + ".tsv",
+                             20.0,
+                             interval,
+                             1.0,
+                             gfdr::QueueKind::calendar,
+                             {},
+                             shell});
+        };
+        column("paper_r1_g1e-2", "paper_r1_g1e-2.toml", 2.0);
+        column("paper_r0.99_g1e-3", "paper_r0.99_g1e-3.toml", 0.5);
+        column("paper_r0.998_g1e-3", "paper_r0.998_g1e-3.toml", 20.0);
+        for (const auto& [phi, interval] : std::vector<std::pair<const char*, double>>{
+                 {"0.05", 2.0}, {"0.2", 1.0}, {"0.5", 0.2}, {"0.7", 0.05}})
+            cases.push_back({std::string("box_phi") + phi + suffix,
+                             std::string("box_phi") + phi + ".toml",
+                             false,
+                             "",
+                             20.0,
+                             interval,
+                             1.0,
+                             gfdr::QueueKind::calendar,
+                             {},
+                             shell});
+        for (const auto& [phi, interval] :
+             std::vector<std::pair<double, double>>{{0.1, 1.5}, {0.15, 1.0}, {0.34, 0.3}})
+            cases.push_back({"box_phi" + number(phi) + suffix,
+                             closed_box(5000, phi, 100.0),
+                             true,
+                             "",
+                             20.0,
+                             interval,
+                             1.0,
+                             gfdr::QueueKind::calendar,
+                             {},
+                             shell});
     }
     // The closed box at the mean density of the paper's r = 0.99 column in its stationary
     // state: the area fraction of the 1-sigma layer each disk is in, averaged over the disks,

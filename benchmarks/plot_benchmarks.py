@@ -6,7 +6,8 @@
       --accuracy benchmarks/results/speed_accuracy.json --out benchmarks/results
 
 bench_events.json: Google Benchmark JSON with repetitions (median, min and max are taken over
-the repetitions). Writes cost_per_event_vs_N.png and speed_accuracy.png, prints the tables.
+the repetitions). Writes cost_per_event_vs_N.png, cells_vs_lists.png and speed_accuracy.png,
+prints the tables.
 """
 import argparse
 import sys
@@ -33,7 +34,8 @@ def load_events(path):
             continue
         name = re.sub(r"/min_time:[0-9.]+$", "", b["run_name"])
         for key in ("events_per_second", "collisions_per_second", "ns_per_event",
-                    "events_per_collision", "cell_crossings_per_collision", "bytes_per_disk"):
+                    "events_per_collision", "cell_crossings_per_collision",
+                    "shell_exits_per_collision", "bytes_per_disk"):
             if key in b:
                 runs[name][key].append(b[key])
     return runs, data.get("context", {})
@@ -41,8 +43,8 @@ def load_events(path):
 
 def events_table(runs):
     lines = ["| benchmark | ns/event (median, min-max) | events/s | collisions/s | "
-             "events/collision | cell crossings/collision | bytes/disk |",
-             "|---|---|---|---|---|---|---|"]
+             "events/collision | cell crossings/collision | shell exits/collision | bytes/disk |",
+             "|---|---|---|---|---|---|---|---|"]
     for name, c in runs.items():
         ns = np.array(c["ns_per_event"])
         lines.append(
@@ -51,8 +53,73 @@ def events_table(runs):
             f"{np.median(c['collisions_per_second']) / 1e6:.2f} M | "
             f"{np.median(c['events_per_collision']):.2f} | "
             f"{np.median(c['cell_crossings_per_collision']):.2f} | "
+            f"{np.median(c.get('shell_exits_per_collision', [0.0])):.2f} | "
             f"{np.median(c['bytes_per_disk']):.0f} |")
     return "\n".join(lines)
+
+
+def cells_against_lists(runs):
+    """{scene: (cells collisions/s, {shell: lists collisions/s})} for every scene with both:
+    the automatic cell size where it was measured, else cells of 1."""
+    scenes = {}
+    for name, c in runs.items():
+        m = re.match(r"(.+)/lists:([0-9.]+)$", name)
+        if m:
+            scenes.setdefault(m.group(1), {})[float(m.group(2))] = np.median(
+                c["collisions_per_second"])
+    result = {}
+    for scene, lists in scenes.items():
+        cells = runs.get(scene + "/cell:auto") or runs.get(scene + "/cell:1")
+        if cells:
+            result[scene] = (np.median(cells["collisions_per_second"]), lists)
+    return result
+
+
+def lists_table(runs):
+    """Which wins where: cells against the best neighbour-list shell, per scene."""
+    lines = ["| scene | cells: collisions/s | best lists shell | lists: collisions/s | "
+             "lists / cells |", "|---|---|---|---|---|"]
+    for scene, (cells, lists) in cells_against_lists(runs).items():
+        shell, best = max(lists.items(), key=lambda item: item[1])
+        lines.append(f"| {scene} | {cells / 1e6:.2f} M | {shell:g} | {best / 1e6:.2f} M | "
+                     f"{best / cells:.2f} |")
+    return "\n".join(lines)
+
+
+def plot_cells_vs_lists(runs, out):
+    compared = cells_against_lists(runs)
+    boxes = sorted((float(re.match(r"box_phi([0-9.]+)$", s).group(1)), s)
+                   for s in compared if re.match(r"box_phi([0-9.]+)$", s))
+    columns = [s for s in compared if s.startswith("paper_")]
+    if not boxes and not columns:
+        return
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    if boxes:
+        phi = [p for p, _ in boxes]
+        left.plot(phi, [compared[s][0] / 1e6 for _, s in boxes], "k-o", label="cells (automatic size)")
+        for shell in sorted({sh for _, s in boxes for sh in compared[s][1]}):
+            left.plot(phi, [compared[s][1].get(shell, nan) / 1e6 for _, s in boxes], "--s",
+                      label=f"lists, shell {shell:g}")
+        left.set_xlabel("area fraction (closed elastic box, N = 5000)")
+        left.set_ylabel("M collisions/s (median)")
+        left.set_title("Boxes")
+        left.grid(True, alpha=0.3)
+        left.legend(fontsize=8)
+    if columns:
+        shells = sorted({sh for s in columns for sh in compared[s][1]})
+        x = np.arange(len(columns))
+        width = 0.8 / (len(shells) + 1)
+        right.bar(x, [compared[s][0] / 1e6 for s in columns], width, color="k", label="cells")
+        for k, shell in enumerate(shells):
+            right.bar(x + (k + 1) * width, [compared[s][1].get(shell, nan) / 1e6 for s in columns],
+                      width, label=f"lists, shell {shell:g}")
+        right.set_xticks(x + 0.4 - width / 2, [s.replace("paper_", "") for s in columns])
+        right.set_ylabel("M collisions/s (median)")
+        right.set_title("The paper's columns (N = 5000)")
+        right.legend(fontsize=8)
+    fig.suptitle("Partners from cells against neighbour lists (one core)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "cells_vs_lists.png"), dpi=120)
 
 
 def plot_n_scan(runs, out):
@@ -190,10 +257,13 @@ def main():
         text = (f"Version {context.get('gfdr_version', '(not recorded)')} on "
                 f"{context.get('num_cpus')} CPUs at {context.get('mhz_per_cpu')} MHz, measured "
                 f"{context.get('date')}.\n\n" + events_table(runs))
+        if cells_against_lists(runs):
+            text += "\n\nCells against neighbour lists (collisions/s, medians):\n\n" + lists_table(runs)
         print(text)
         if args.readme:
             replace_table(args.readme, text)
         plot_n_scan(runs, args.out)
+        plot_cells_vs_lists(runs, args.out)
     if args.accuracy:
         with open(args.accuracy) as f:
             print(accuracy_tables_and_plot(json.load(f), args.out))

@@ -48,8 +48,26 @@ Engine::Engine(const Scene& scene, EngineOptions options, int)
     if (scene.gravity_step) step_time_ = scene.gravity_step->time;
     const double grid_height =
         scene.grid_height > 0.0 ? scene.grid_height : automatic_grid_height(scene);
-    grid_.reset(scene.width, cell_size_for(scene), grid_height,
-                static_cast<std::uint32_t>(scene.particles));
+    double cell_size = cell_size_for(scene);
+    if (lists()) {
+        if (!(options.shell > 0.0 && options.shell < 1e3))
+            throw ConfigError(scene.source + ": neighbour shell = " +
+                              std::to_string(options.shell) + ": valid range (0, 1000) sigma");
+        list_radius_ = sigma_ + options.shell;
+        // 0.35 < 1/(2 sqrt 2): two disks each within a square of this half-width around its
+        // centre are less than sigma + shell apart in centres when they touch, with 1% to
+        // spare for the roundoff of the exit times.
+        shell_half_width_ = 0.35 * options.shell;
+        shell_ = options.shell;
+        // Three columns at least, so that the 3 x 3 cells around a centre are nine distinct
+        // cells and the nearest periodic image is the only one in reach.
+        if (scene.width < 3.0 * list_radius_)
+            throw ConfigError(
+                scene.source + ": neighbour lists: system.width = " + std::to_string(scene.width) +
+                ": valid range >= 3 (sigma + shell) = " + std::to_string(3.0 * list_radius_));
+        cell_size = list_radius_;
+    }
+    grid_.reset(scene.width, cell_size, grid_height, static_cast<std::uint32_t>(scene.particles));
 }
 
 Engine::Engine(const Scene& scene, EngineOptions options) : Engine(scene, options, 0) {
@@ -69,6 +87,7 @@ Engine Engine::from_positions(const Scene& scene, const std::vector<double>& x,
 
 Engine::Engine(const Scene& scene, EngineState state, EngineOptions options)
     : Engine(scene, options, 0) {
+    if (lists()) throw std::logic_error("Engine: the neighbour-list engine cannot restore a state");
     const std::size_t n = static_cast<std::size_t>(scene.particles);
     if (state.x.size() != n)
         throw ConfigError(scene.source + ": checkpoint holds " + std::to_string(state.x.size()) +
@@ -169,8 +188,17 @@ void Engine::build_cells_and_queue(bool predict_all) {
         calendar_queue_.reset(n);
     else
         heap_queue_.reset(n);
-    if (!options_.oracle)
+    if (lists()) {
+        centre_.resize(n);
+        lists_.reset(n);
+        for (std::uint32_t i = 0; i < n; ++i) {
+            centre_list(i);
+            grid_.insert(i, cell_[i]);
+        }
+        for (std::uint32_t i = 0; i < n; ++i) find_neighbours(i, true);
+    } else if (!options_.oracle) {
         for (std::uint32_t i = 0; i < n; ++i) grid_.insert(i, cell_[i]);
+    }
     for (std::uint32_t i = 0; i < n; ++i) {
         if (predict_all)
             predict(i);
@@ -296,6 +324,10 @@ void Engine::process(std::uint32_t i) {
         ++counts_.horizon;
         predict(i);
         return;
+    case EventKind::shell_exit:
+        rebuild_list(i);
+        predict(i);
+        return;
     case EventKind::none:
         predict(i);
         return;
@@ -408,6 +440,43 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
     predict(i, kind);
 }
 
+// The list engine: disk i's shell centred where it is now, in the cell of that point.
+void Engine::centre_list(std::uint32_t i) {
+    const double age = now_ - disk_[i].time;
+    double x = disk_[i].x + disk_[i].vx * age;
+    x -= width_ * std::floor(x / width_);
+    if (x >= width_) x = 0.0;
+    centre_[i] = {x, height_at(i, age)};
+    cell_[i] = grid_.locate(centre_[i].x, centre_[i].z);
+}
+
+// Every disk whose centre is within the list radius of disk i's goes on i's list and i on
+// its (cells at least that size: the 3 x 3 around i's centre hold them all). later_only: only
+// disks after i, so that the initial build adds each pair once.
+void Engine::find_neighbours(std::uint32_t i, bool later_only) {
+    const CellPlace p = cell_place(i);
+    const std::uint32_t row_low = p.row > 0 ? p.row - 1 : 0;
+    const std::uint32_t row_high = p.row + 1 < grid_.rows() ? p.row + 1 : p.row;
+    const Centre ci = centre_[i];
+    for (std::uint32_t r = row_low; r <= row_high; ++r)
+        for (const std::uint32_t c : {p.left, p.column, p.right})
+            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
+                 j = grid_.next(j)) {
+                if (j == i || (later_only && j < i)) continue;
+                const double dx = minimum_image(centre_[j].x - ci.x), dz = centre_[j].z - ci.z;
+                if (dx * dx + dz * dz < list_radius_ * list_radius_) lists_.add_pair(i, j);
+            }
+}
+
+void Engine::rebuild_list(std::uint32_t i) {
+    lists_.remove_disk(i);
+    grid_.remove(i, cell_[i]);
+    centre_list(i);
+    grid_.insert(i, cell_[i]);
+    find_neighbours(i, false);
+    ++counts_.shell_exits;
+}
+
 [[gnu::always_inline]] inline void Engine::offer(EarliestPairs& pairs, const Event& e) {
     auto earlier = [](const Event& a, const Event& b) {
         return a.time < b.time || (a.time == b.time && a.partner < b.partner);
@@ -462,6 +531,42 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
         const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
         offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
     }
+}
+
+// The list engine: every disk on i's list, at its nearest image (the only one in reach: the
+// lists' centres are within sigma + shell, at most a third of the width).
+[[gnu::always_inline]] inline void Engine::search_list(const Predicting& d,
+                                                       EarliestPairs& pairs) const {
+    for (const std::uint32_t j : lists_.of(d.i)) {
+        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
+        offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
+    }
+}
+
+// The list engine's events other than pairs: the walls its shell can reach and its shell exit
+// (computed from now, like cell exits: it only decides when the list is rebuilt).
+[[gnu::always_inline]] inline Event Engine::wall_and_shell_exit_events(const Predicting& d) const {
+    Event other{never, 0, d.i, EventKind::none};
+    const Centre c = centre_[d.i];
+    const double h = shell_half_width_;
+    // A wall more than the shell's half-width beyond the shell (the square's; the circle's
+    // radius, used without gravity, is less than twice that) is reached only after the
+    // disk has left the shell: its time could never be the earliest.
+    consider_walls(d, c.z - 2.0 * h<0.5, c.z + 2.0 * h> top_contact_height_, other);
+    const double age = now_ - d.time;
+    double offset = d.x_now - c.x;
+    offset -= nearest_image(offset);
+    const double z_now = height_at(d.i, age);
+    const double vz_now = vertical_velocity_after(d.vz, gravity_, age);
+    if (gravity_ == 0.0) { // straight flights: the circle of radius 0.495 shell, a quadratic
+        consider(now_ + circle_exit_time(offset, z_now - c.z, d.vx, vz_now, 0.495 * shell_),
+                 EventKind::shell_exit, other);
+        return other;
+    }
+    consider(now_ + linear_exit_time(offset, d.vx, -h, h), EventKind::shell_exit, other);
+    consider(now_ + rise_time(c.z + h - z_now, vz_now, gravity_), EventKind::shell_exit, other);
+    consider(now_ + fall_time(z_now - (c.z - h), vz_now, gravity_), EventKind::shell_exit, other);
+    return other;
 }
 
 // The oracle's events other than pairs: both walls, and the horizon of its all-pairs search.
@@ -618,6 +723,14 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
     if (options_.oracle) {
         other = oracle_wall_and_horizon_events(d);
         search_all_pairs(d, pairs);
+    } else if (lists()) {
+        // An invalidated pair reuses the kept pairs, as in the cell search: a disk that came
+        // onto the list since was checked against this one when it built its own list.
+        other = wall_and_shell_exit_events(d);
+        if (reason == EventKind::pair)
+            pairs = kept_candidates(i);
+        else
+            search_list(d, pairs);
     } else {
         const CellPlace place = cell_place(i);
         other = wall_and_cell_exit_events(d, place);
@@ -741,10 +854,12 @@ std::size_t Engine::memory_bytes() const {
     const std::size_t queue = options_.queue == QueueKind::calendar
                                   ? calendar_queue_.memory_bytes()
                                   : n * (sizeof(double) + 2 * sizeof(std::uint32_t));
-    return n * per_disk + grid_.memory_bytes() + queue;
+    return n * per_disk + grid_.memory_bytes() + queue + centre_.capacity() * sizeof(Centre) +
+           lists_.memory_bytes();
 }
 
 EngineState Engine::state() const {
+    if (lists()) throw std::logic_error("Engine::state(): the neighbour-list engine has no state");
     EngineState s;
     for (const Disk& d : disk_) {
         s.x.push_back(d.x);

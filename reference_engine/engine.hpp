@@ -5,6 +5,7 @@
 #include "calendar_queue.hpp"
 #include "cell_grid.hpp"
 #include "event_queue.hpp"
+#include "neighbour_lists.hpp"
 #include "scene.hpp"
 
 #include <cstdint>
@@ -21,7 +22,8 @@ enum class EventKind : std::uint8_t {
     cell_x_plus,
     cell_z_minus,
     cell_z_plus,
-    horizon, // oracle only: re-predict before another periodic image could come into reach
+    horizon,    // oracle only: re-predict before another periodic image could come into reach
+    shell_exit, // neighbour lists only: the disk left its shell, its list is rebuilt
 };
 
 // The one pending event of a disk. A pair event is valid while the partner's velocity counter
@@ -42,6 +44,7 @@ struct EventCounts {
     std::uint64_t invalidated = 0; // pair events whose partner had changed velocity
     std::uint64_t tc_firings = 0;  // collisions made elastic by the TC model
     std::uint64_t horizon = 0;
+    std::uint64_t shell_exits = 0; // neighbour lists only
 };
 
 // Running totals delivered to the disks (m = 1): z-momentum, kinetic energy.
@@ -93,9 +96,20 @@ struct EngineState {
 // the event times of the paper's column (benchmarks/bench_queues.cpp).
 enum class QueueKind { calendar, heap };
 
+// How the partners of a disk are found: both give the oracle's trajectories (event by event),
+// so the choice changes speed only.
+//  - cells: the 3 x 3 cells around the disk, an event at every cell crossing (the default);
+//  - lists: each disk's neighbour list, rebuilt when the disk leaves its shell around where
+//    the list was built (a circle of radius 0.495 shell without gravity, a square of
+//    half-width 0.35 shell with it: then any two disks that can meet before either leaves
+//    its shell had list centres within sigma + shell, with 1% to spare).
+enum class Neighbours { cells, lists };
+
 struct EngineOptions {
     bool oracle = false; // all pairs, no cells, linear-scan queue: the slow twin for tests
     QueueKind queue = QueueKind::calendar;
+    Neighbours neighbours = Neighbours::cells;
+    double shell = 0.3; // lists only: the list radius minus sigma, in sigma
 };
 
 // How far disks may overlap (disk on disk, disk beyond a wall), in sigma: roundoff only. An
@@ -106,7 +120,8 @@ class Engine {
   public:
     // Random initial state (initial_state.cpp) from the scene's seed and realization.
     explicit Engine(const Scene& scene, EngineOptions options = {});
-    // Continue from a raw state: bit-identical to never having stopped.
+    // Continue from a raw state: bit-identical to never having stopped. The cell engine only
+    // (the list engine's lists are not part of the state): std::logic_error otherwise.
     Engine(const Scene& scene, EngineState state, EngineOptions options = {});
     // Start from given positions and velocities at time 0 (tests, branching realizations).
     static Engine from_positions(const Scene& scene, const std::vector<double>& x,
@@ -142,7 +157,7 @@ class Engine {
     // The same where it matters (any overlap), in O(N log N) from a unit-cell binning.
     double min_gap_neighbours() const;
 
-    EngineState state() const;
+    EngineState state() const;        // the cell engine only (see the constructor)
     std::size_t memory_bytes() const; // the engine's arrays, cell grid and queue
     void log_events_to(std::vector<LoggedEvent>* log) { log_ = log; }
 
@@ -195,6 +210,12 @@ class Engine {
     void bottom_wall_contact(std::uint32_t i);
     void top_wall_contact(std::uint32_t i);
     void cross_cell(std::uint32_t i, EventKind kind);
+    // The list engine: where disk i's list is centred and which disks are on it.
+    void centre_list(std::uint32_t i);
+    void find_neighbours(std::uint32_t i, bool later_only);
+    void rebuild_list(std::uint32_t i);
+    Event wall_and_shell_exit_events(const Predicting& d) const;
+    void search_list(const Predicting& d, EarliestPairs& pairs) const;
     void apply_gravity_step();
     void check_stall(std::uint32_t i, std::uint32_t j);
     void reorigin_clock();
@@ -203,6 +224,7 @@ class Engine {
     double nearest_image(double dx) const;
     std::int32_t nearest_image_in_widths(double dx) const; // the same multiple, as an integer
 
+    bool lists() const { return !options_.oracle && options_.neighbours == Neighbours::lists; }
     void queue_update(std::uint32_t i, double t) {
         if (options_.oracle)
             scan_queue_.update(i, t);
@@ -232,12 +254,18 @@ class Engine {
     std::vector<Disk> disk_;
     std::vector<double> last_collision_;
     std::vector<std::uint64_t> wall_draws_, rapid_collisions_;
-    std::vector<std::uint32_t> cell_;
+    std::vector<std::uint32_t> cell_; // the disk's cell (the list engine: its list centre's)
     std::vector<Event> event_;
     // The best pair found since the last full search (possibly stale by now), or a bound.
     std::vector<Event> candidate_;
     std::vector<Event> runner_up_; // the next best, or a lower bound on it
     CellGrid grid_;
+    struct Centre {
+        double x, z;
+    };
+    std::vector<Centre> centre_; // the list engine: where each disk's list was built
+    NeighbourLists lists_;
+    double shell_ = 0.0, shell_half_width_ = 0.0, list_radius_ = 0.0;
     HeapQueue heap_queue_;
     CalendarQueue calendar_queue_;
     ScanQueue scan_queue_;

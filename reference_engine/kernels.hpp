@@ -64,6 +64,20 @@ inline double linear_exit_time(double position, double v, double low, double hig
     return never;
 }
 
+// Time until a point at offset (ox, oz) from a circle's centre, inside it, moving at (vx, vz)
+// leaves the circle of radius rho: the positive root of v^2 t^2 + 2 b t + (o^2 - rho^2) = 0,
+// b = o.v. The constant term is <= 0, so the roots have opposite signs; the positive one in the
+// form without cancellation for either sign of b. Already outside (roundoff): leave now.
+inline double circle_exit_time(double ox, double oz, double vx, double vz, double rho) {
+    const double a = vx * vx + vz * vz;
+    if (a == 0.0) return never;
+    const double c = ox * ox + oz * oz - rho * rho;
+    if (c >= 0.0) return 0.0;
+    const double b = ox * vx + oz * vz;
+    const double root = std::sqrt(b * b - a * c);
+    return b > 0.0 ? -c / (b + root) : (root - b) / a;
+}
+
 // Velocity change of disk i in a collision of smooth equal-mass disks with normal restitution
 // r: dv_i = (1+r)/2 (dv.n) n with n = dr/|dr| pointing from i to j; disk j gets -dv_i.
 // Tangential velocities are unchanged, momentum is conserved, and the kinetic energy lost is

@@ -1,5 +1,6 @@
 gfdr_add_gtest(engine_unit_tests
-  SOURCES atomic_file_test.cpp cell_grid_test.cpp kernels_test.cpp engine_test.cpp scene_test.cpp
+  SOURCES atomic_file_test.cpp cell_grid_test.cpp neighbour_lists_test.cpp kernels_test.cpp
+          engine_test.cpp scene_test.cpp
           simulation_test.cpp continuation_test.cpp
   LIBS gfdr_engine
   LABELS unit)

@@ -109,6 +109,26 @@ TEST(InitialState, OverlappingDisksAreRejected) {
     EXPECT_THROW(Engine::from_positions(scene, x, z, v, v), ConfigError);
 }
 
+// The list engine refuses a shell out of range and a box too narrow for three cells of the
+// list radius, and has no restorable state (its lists are not part of it).
+TEST(ListEngine, RefusesBadShellNarrowBoxAndStates) {
+    Scene scene = test::scene_from(test::dense_column);
+    EngineOptions options;
+    options.neighbours = Neighbours::lists;
+    for (const double shell : {0.0, -1.0, std::nan("")}) {
+        options.shell = shell;
+        EXPECT_THROW(Engine(scene, options), ConfigError) << shell;
+    }
+    options.shell = scene.width / 3.0; // 3 (sigma + shell) > width
+    EXPECT_THROW(Engine(scene, options), ConfigError);
+    options.shell = 0.3;
+    Engine engine(scene, options);
+    engine.advance_to(1.0);
+    EXPECT_GT(engine.counts().shell_exits, 0u);
+    EXPECT_THROW(static_cast<void>(engine.state()), std::logic_error);
+    EXPECT_THROW(Engine(scene, Engine(scene).state(), options), std::logic_error);
+}
+
 } // namespace
 } // namespace gfdr
 

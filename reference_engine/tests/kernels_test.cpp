@@ -150,6 +150,20 @@ TEST(CellExit, LinearAndParabolicWithTurningPoint) {
     EXPECT_NEAR(down, 0.5 + std::sqrt(1.25), 8 * eps);
 }
 
+// From the centre, the radius over the speed; off centre, |o + v t| = rho at the root, for both
+// signs of o.v (the two forms of the root), and outside already: now.
+TEST(CircleExit, ClosedFormsBothSignsAndOutside) {
+    EXPECT_DOUBLE_EQ(circle_exit_time(0.0, 0.0, 3.0, 4.0, 0.5), 0.1);
+    for (const double sign : {1.0, -1.0}) {
+        const double ox = 0.2 * sign, oz = -0.1, vx = 1.5, vz = 0.7;
+        const double t = circle_exit_time(ox, oz, vx, vz, 0.3);
+        EXPECT_GT(t, 0.0);
+        EXPECT_NEAR(std::hypot(ox + vx * t, oz + vz * t), 0.3, 1e-15);
+    }
+    EXPECT_EQ(circle_exit_time(0.1, 0.1, 1.0, 0.0, 0.0), 0.0);
+    EXPECT_EQ(circle_exit_time(0.1, 0.1, 0.0, 0.0, 0.3), never);
+}
+
 TEST(CollisionRule, RestitutionMomentumEnergy) {
     // Disk j at dr from i, relative velocity dv: after the impulse the normal relative speed
     // is -r times the incoming one, the tangential one is unchanged, momentum is conserved,

@@ -15,9 +15,9 @@ namespace gfdr {
 namespace {
 
 // Log events until every disk has had `collisions` pair collisions (or the time limit).
-std::vector<LoggedEvent> log_first_collisions(const Scene& scene, bool oracle, int collisions,
-                                              double time_limit) {
-    Engine engine(scene, EngineOptions{oracle});
+std::vector<LoggedEvent> log_first_collisions(const Scene& scene, EngineOptions options,
+                                              int collisions, double time_limit) {
+    Engine engine(scene, options);
     std::vector<LoggedEvent> log;
     engine.log_events_to(&log);
     std::vector<int> per_disk(static_cast<std::size_t>(scene.particles), 0);
@@ -37,12 +37,12 @@ std::vector<LoggedEvent> log_first_collisions(const Scene& scene, bool oracle, i
 // The fast engine and the oracle agree event by event (kind, disks, time to 1e-9) for the
 // first five collisions per disk; beyond that, chaos amplifies roundoff differences.
 void expect_same_events(const char* toml, double time_limit, double cell_size = 1.0,
-                        double grid_height = 0.0) {
+                        double grid_height = 0.0, EngineOptions options = {}) {
     Scene scene = test::scene_from(toml);
     scene.cell_size = cell_size;
     scene.grid_height = grid_height;
-    const auto fast = log_first_collisions(scene, false, 5, time_limit);
-    const auto oracle = log_first_collisions(scene, true, 5, time_limit);
+    const auto fast = log_first_collisions(scene, options, 5, time_limit);
+    const auto oracle = log_first_collisions(scene, EngineOptions{true}, 5, time_limit);
     // Compare up to the point where the fast log shows five collisions for every disk.
     std::vector<int> per_disk(static_cast<std::size_t>(scene.particles), 0);
     std::size_t compared = 0;
@@ -112,12 +112,42 @@ TEST(Oracle, DenseColumnCrowdedTopRow) {
     expect_same_events(test::dense_column, 50.0, 1.0, 3.0);
 }
 
+// The neighbour-list engine, at the default shell and at a thin and a thick one; with gravity,
+// both walls, the gravity step and the top row of its grid crowded.
+EngineOptions lists(double shell) {
+    EngineOptions options;
+    options.neighbours = Neighbours::lists;
+    options.shell = shell;
+    return options;
+}
+TEST(Oracle, ListsDenseColumn) {
+    for (const double shell : {0.3, 0.05, 1.0})
+        expect_same_events(test::dense_column, 50.0, 1.0, 0.0, lists(shell));
+}
+TEST(Oracle, ListsDiluteColumn) {
+    expect_same_events(test::dilute_column, 2000.0, 1.0, 0.0, lists(0.3));
+    expect_same_events(test::dilute_column, 2000.0, 1.0, 0.0, lists(2.0));
+}
+TEST(Oracle, ListsInelasticColumn) {
+    expect_same_events(test::inelastic_column, 60.0, 1.0, 0.0, lists(0.3));
+}
+TEST(Oracle, ListsGravityStep) {
+    expect_same_events(test::gravity_step_column, 60.0, 1.0, 0.0, lists(0.3));
+}
+TEST(Oracle, ListsClosedBox) {
+    for (const double shell : {0.3, 0.05, 1.0})
+        expect_same_events(test::closed_box, 100.0, 1.0, 0.0, lists(shell));
+}
+TEST(Oracle, ListsCrowdedTopRow) {
+    expect_same_events(test::dense_column, 50.0, 1.0, 3.0, lists(0.3));
+}
+
 TEST(Oracle, ComparisonHasPower) {
     // The same comparison between the engine and a run with a different seed fails at once.
     Scene other = test::scene_from(test::dense_column);
     other.seed += 1;
-    const auto a = log_first_collisions(test::scene_from(test::dense_column), false, 1, 5.0);
-    const auto b = log_first_collisions(other, false, 1, 5.0);
+    const auto a = log_first_collisions(test::scene_from(test::dense_column), {}, 1, 5.0);
+    const auto b = log_first_collisions(other, {}, 1, 5.0);
     ASSERT_FALSE(a.empty());
     ASSERT_FALSE(b.empty());
     EXPECT_FALSE(a[0].first == b[0].first && a[0].second == b[0].second &&
@@ -155,9 +185,9 @@ TEST(Oracle, LongRunStatisticsHavePower) {
 // No overlap beyond overlap_tolerance (1e-10 sigma) after 1e7 events in dense and inelastic scenes.
 // The runs end at t ~ 9200 and ~14900: 8 and 14 clock re-origins, after each of which reused pair
 // times (rounded at the old origin) meet fresh ones (rounded at the new).
-void expect_no_overlap(const char* toml, std::uint64_t events) {
+void expect_no_overlap(const char* toml, std::uint64_t events, EngineOptions options = {}) {
     Scene scene = test::scene_from(toml);
-    Engine engine(scene);
+    Engine engine(scene, options);
     double worst = 0.0;
     while (engine.counts().events < events) {
         engine.advance_to(engine.time() + 2.0);
@@ -180,6 +210,10 @@ TEST(NoOverlap, DenseColumnTenMillionEvents) {
 }
 TEST(NoOverlap, InelasticColumnTenMillionEvents) {
     expect_no_overlap(test::inelastic_column, 10'000'000);
+}
+TEST(NoOverlap, ListsDenseAndInelasticColumnsThreeMillionEvents) {
+    expect_no_overlap(test::dense_column, 3'000'000, lists(0.3));
+    expect_no_overlap(test::inelastic_column, 3'000'000, lists(0.3));
 }
 
 double total_energy(const Engine& engine) {
