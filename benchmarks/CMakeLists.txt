@@ -8,8 +8,8 @@ target_compile_definitions(bench_events PRIVATE GFDR_SCENE_DIR="${PROJECT_SOURCE
 add_test(NAME bench_events_smoke
   COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:bench_events>
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_events_smoke.json
-          "-DBENCHMARKS=box_phi0.05/cell:1,box_phi0.05/cell:auto,paper_r0.99_g1e-3/cell:2,paper_r0.999_g1e-3/cell:auto,box_square_phi0.5/N:1000"
-          -DCOUNTERS=events_per_second,collisions_per_second,ns_per_event,events_per_collision,cell_crossings_per_collision,bytes_per_disk
+          "-DBENCHMARKS=box_phi0.05/cell:1,box_phi0.05/cell:auto,paper_r0.99_g1e-3/cell:2,paper_r0.999_g1e-3/cell:auto,box_square_phi0.5/N:1000,box_phi0.5/lists:0.4"
+          -DCOUNTERS=events_per_second,collisions_per_second,ns_per_event,events_per_collision,cell_crossings_per_collision,shell_exits_per_collision,partner_checks_per_event,bytes_per_disk
           -DARGS=--benchmark_min_time=0.01,--benchmark_format=json
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_smoke.cmake)
 set_tests_properties(bench_events_smoke PROPERTIES LABELS bench)

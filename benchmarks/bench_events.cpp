@@ -78,8 +78,10 @@ void run_case(benchmark::State& state, const Case& c) {
                                      options);
     engine.advance_to(c.warmup);
     const gfdr::EventCounts before = engine.counts();
+    const gfdr::SearchCounts search_before = engine.search_counts();
     for (auto _ : state) engine.advance_to(engine.time() + c.interval);
     const gfdr::EventCounts& after = engine.counts();
+    const gfdr::SearchCounts& search_after = engine.search_counts();
     const auto events = static_cast<double>(after.events - before.events);
     const auto collisions = static_cast<double>(after.pair_collisions - before.pair_collisions);
     using benchmark::Counter;
@@ -89,8 +91,10 @@ void run_case(benchmark::State& state, const Case& c) {
     state.counters["events_per_collision"] = Counter(events / collisions);
     state.counters["cell_crossings_per_collision"] =
         Counter(static_cast<double>(after.cell_crossings - before.cell_crossings) / collisions);
-    state.counters["shell_exits_per_collision"] =
-        Counter(static_cast<double>(after.shell_exits - before.shell_exits) / collisions);
+    state.counters["partner_checks_per_event"] = Counter(
+        static_cast<double>(search_after.partner_checks - search_before.partner_checks) / events);
+    state.counters["shell_exits_per_collision"] = Counter(
+        static_cast<double>(search_after.shell_exits - search_before.shell_exits) / collisions);
     state.counters["bytes_per_disk"] =
         Counter(static_cast<double>(engine.memory_bytes()) / scene.particles);
 }

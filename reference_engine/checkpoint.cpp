@@ -127,6 +127,9 @@ std::string serialize_checkpoint(const Checkpoint& checkpoint) {
     out.put(s.last_event_time);
     out.put<std::uint8_t>(s.gravity_step_done ? 1 : 0);
     out.put(s.same_time_events);
+    // Written as raw bytes: a new field changes the format (a new version, CHANGELOG.md).
+    static_assert(sizeof(EventCounts) == 8 * sizeof(std::uint64_t) &&
+                  sizeof(Bookkeeping) == 5 * sizeof(double));
     out.put(s.counts);
     out.put(s.books);
     out.put<std::uint8_t>(checkpoint.in_progress ? 1 : 0);

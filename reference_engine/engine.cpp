@@ -474,7 +474,7 @@ void Engine::rebuild_list(std::uint32_t i) {
     centre_list(i);
     grid_.insert(i, cell_[i]);
     find_neighbours(i, false);
-    ++counts_.shell_exits;
+    ++search_counts_.shell_exits;
 }
 
 [[gnu::always_inline]] inline void Engine::offer(EarliestPairs& pairs, const Event& e) {
@@ -498,6 +498,7 @@ void Engine::rebuild_list(std::uint32_t i) {
                                                          std::int32_t image_in_widths,
                                                          EarliestPairs& pairs) const {
     const Disk& dj = disk_[j];
+    ++pairs.checked;
     const double image = width_ * static_cast<double>(image_in_widths + dj.wraps);
     assert(image == nearest_image(dj.x + dj.vx * (now_ - dj.time) - d.x_now));
     // Both disks at the later of their local times. One of the two shifts is exactly 0, and
@@ -738,6 +739,7 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
     }
     candidate_[i] = pairs.first;
     runner_up_[i] = pairs.second;
+    search_counts_.partner_checks += pairs.checked;
     const Event& best = pairs.first.time < other.time ? pairs.first : other;
     assert(best.time >= now_);
     event_[i] = best;

@@ -44,7 +44,13 @@ struct EventCounts {
     std::uint64_t invalidated = 0; // pair events whose partner had changed velocity
     std::uint64_t tc_firings = 0;  // collisions made elastic by the TC model
     std::uint64_t horizon = 0;
-    std::uint64_t shell_exits = 0; // neighbour lists only
+};
+
+// What the partner search did, for benchmarks (not part of the state: a restored engine counts
+// from zero).
+struct SearchCounts {
+    std::uint64_t partner_checks = 0; // contact times computed
+    std::uint64_t shell_exits = 0;    // neighbour lists only
 };
 
 // Running totals delivered to the disks (m = 1): z-momentum, kinetic energy.
@@ -137,6 +143,7 @@ class Engine {
     int particles() const { return static_cast<int>(disk_.size()); }
     const Scene& scene() const { return scene_; }
     const EventCounts& counts() const { return counts_; }
+    const SearchCounts& search_counts() const { return search_counts_; }
     const Bookkeeping& books() const { return books_; }
     double gravity_impulse() const; // integral of -M g dt from 0 to now
     EngineTotals totals() const { return {counts_, books_, gravity_impulse()}; }
@@ -178,6 +185,7 @@ class Engine {
     // The two earliest pair events found so far (ties to the lower partner).
     struct EarliestPairs {
         Event first, second;
+        std::uint32_t checked = 0; // partners checked in this prediction
     };
     static void offer(EarliestPairs& pairs, const Event& e);
     EarliestPairs kept_candidates(std::uint32_t i) const;
@@ -273,6 +281,7 @@ class Engine {
     bool gravity_step_done_ = false;
     std::uint64_t same_time_events_ = 0;
     EventCounts counts_;
+    SearchCounts search_counts_;
     Bookkeeping books_;
     std::vector<LoggedEvent>* log_ = nullptr;
 };

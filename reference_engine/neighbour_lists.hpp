@@ -42,7 +42,8 @@ class NeighbourLists {
 
     std::uint32_t capacity() const { return capacity_; }
     std::size_t memory_bytes() const {
-        return count_.capacity() * sizeof(std::uint32_t) + entry_.capacity() * sizeof(std::uint32_t);
+        return count_.capacity() * sizeof(std::uint32_t) +
+               entry_.capacity() * sizeof(std::uint32_t);
     }
 
   private:

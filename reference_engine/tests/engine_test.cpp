@@ -124,7 +124,7 @@ TEST(ListEngine, RefusesBadShellNarrowBoxAndStates) {
     options.shell = 0.3;
     Engine engine(scene, options);
     engine.advance_to(1.0);
-    EXPECT_GT(engine.counts().shell_exits, 0u);
+    EXPECT_GT(engine.search_counts().shell_exits, 0u);
     EXPECT_THROW(static_cast<void>(engine.state()), std::logic_error);
     EXPECT_THROW(Engine(scene, Engine(scene).state(), options), std::logic_error);
 }
