@@ -24,7 +24,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def load_events(path):
+EVENT_COUNTERS = ("events_per_second", "collisions_per_second", "ns_per_event",
+                  "events_per_collision", "cell_crossings_per_collision",
+                  "shell_exits_per_collision", "partner_checks_per_event", "bytes_per_disk")
+
+
+def load_events(path, keys=EVENT_COUNTERS):
     """{benchmark name: {counter: [values over repetitions]}} from the iteration entries."""
     runs = defaultdict(lambda: defaultdict(list))
     with open(path) as f:
@@ -33,9 +38,7 @@ def load_events(path):
         if b.get("run_type") != "iteration":
             continue
         name = re.sub(r"/min_time:[0-9.]+$", "", b["run_name"])
-        for key in ("events_per_second", "collisions_per_second", "ns_per_event",
-                    "events_per_collision", "cell_crossings_per_collision",
-                    "shell_exits_per_collision", "bytes_per_disk"):
+        for key in keys:
             if key in b:
                 runs[name][key].append(b[key])
     return runs, data.get("context", {})
@@ -83,6 +86,44 @@ def lists_table(runs):
         shell, best = max(lists.items(), key=lambda item: item[1])
         lines.append(f"| {scene} | {cells / 1e6:.2f} M | {shell:g} | {best / 1e6:.2f} M | "
                      f"{best / cells:.2f} |")
+    return "\n".join(lines)
+
+
+def load_floor(path):
+    """{part: median ns} from bench_floor's JSON (floor/partner_check, queue_hold, collision)."""
+    runs, _ = load_events(path, ("ns_per_operation",))
+    return {name.split("/")[1]: np.median(c["ns_per_operation"]) for name, c in runs.items()}
+
+
+FLOOR_SCENES = ("box_phi0.5/cell:auto", "box_phi0.05/cell:auto", "paper_r1_g1e-2/cell:auto",
+                "paper_r0.99_g1e-3/cell:auto", "box_square_phi0.5/N:1000",
+                "box_square_phi0.5/N:1000000")
+
+
+def floor_table(runs, floor):
+    """The cost of one event split into its parts at the floor (bench_floor, all in L1) and the
+    rest (memory, branches, bookkeeping): the measured cost minus the floor."""
+    lines = ["| benchmark | measured ns/event | partner checks/event | partner floor | "
+             "exits floor | queue floor | collision floor | floor | the rest | measured / floor |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for name in FLOOR_SCENES:
+        c = runs.get(name)
+        if not c or "partner_checks_per_event" not in c:
+            continue
+        ns = np.median(c["ns_per_event"])
+        checks = np.median(c["partner_checks_per_event"])
+        collisions = 1.0 / np.median(c["events_per_collision"])
+        predictions = 1.0 + collisions  # also the queue updates per event
+        parts = (checks * floor["partner_check"], predictions * floor["cell_exits"],
+                 predictions * floor["queue_hold"], collisions * floor["collision"])
+        total = sum(parts)
+        lines.append(f"| {name} | {ns:.0f} | {checks:.1f} | " +
+                     " | ".join(f"{p:.0f}" for p in parts) +
+                     f" | {total:.0f} | {ns - total:.0f} | {ns / total:.1f} |")
+    lines.append(f"\nFloor parts (ns, medians): partner check {floor['partner_check']:.1f}, "
+                 f"cell exits {floor['cell_exits']:.1f}, queue hold (N = 5000) "
+                 f"{floor['queue_hold']:.1f}, collision {floor['collision']:.1f}; predictions and "
+                 "queue updates per event = 1 + collisions per event.")
     return "\n".join(lines)
 
 
@@ -250,6 +291,7 @@ def main():
     parser.add_argument("--events")
     parser.add_argument("--accuracy")
     parser.add_argument("--out", default=".")
+    parser.add_argument("--floor", help="with --events: bench_floor's JSON, for the floor table")
     parser.add_argument("--readme", help="with --events: write the table into this README")
     args = parser.parse_args()
     if args.events:
@@ -259,6 +301,9 @@ def main():
                 f"{context.get('date')}.\n\n" + events_table(runs))
         if cells_against_lists(runs):
             text += "\n\nCells against neighbour lists (collisions/s, medians):\n\n" + lists_table(runs)
+        if args.floor:
+            text += ("\n\nHow far from the floor (bench_floor, "
+                     f"{os.path.basename(args.floor)}):\n\n" + floor_table(runs, load_floor(args.floor)))
         print(text)
         if args.readme:
             replace_table(args.readme, text)

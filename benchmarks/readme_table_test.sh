@@ -7,7 +7,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$here/README.md" "$work/README.md"
 /usr/bin/python3 "$here/plot_benchmarks.py" --events "$here/results/bench_events.json" \
-  --readme "$work/README.md" --out "$work" >/dev/null
+  --floor "$here/results/bench_floor.json" --readme "$work/README.md" --out "$work" >/dev/null
 diff "$here/README.md" "$work/README.md" ||
   { echo "benchmarks/README.md: the table differs from results/bench_events.json (regenerate it)" >&2; exit 1; }
 echo "benchmarks/README.md: the table is the one results/bench_events.json gives"

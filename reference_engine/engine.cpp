@@ -553,7 +553,8 @@ void Engine::rebuild_list(std::uint32_t i) {
     // A wall more than the shell's half-width beyond the shell (the square's; the circle's
     // radius, used without gravity, is less than twice that) is reached only after the
     // disk has left the shell: its time could never be the earliest.
-    consider_walls(d, c.z - 2.0 * h<0.5, c.z + 2.0 * h> top_contact_height_, other);
+    const bool bottom = c.z - 2.0 * h<0.5, top = c.z + 2.0 * h> top_contact_height_;
+    consider_walls(d, bottom, top, other);
     const double age = now_ - d.time;
     double offset = d.x_now - c.x;
     offset -= nearest_image(offset);
