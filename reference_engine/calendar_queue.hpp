@@ -85,7 +85,7 @@ class CalendarQueue {
     double top_time() const { return near_.empty() ? overflow_[0].time : near_[0].time; }
     double time(std::uint32_t i) const { return node_[i].time; }
 
-    void update(std::uint32_t i, double t) {
+    [[gnu::always_inline]] void update(std::uint32_t i, double t) {
         assert(!std::isnan(t));
         const bool pop = !near_.empty() && near_[0].id == i;
         const double popped_time = pop ? near_[0].time : 0.0;
@@ -179,6 +179,9 @@ class CalendarQueue {
     // insert() and remove() are forced inline (into update(); insert() also into advance() and
     // rebuild()), and note_pop() is kept out of line: GCC 12 decides the other way round, at 4%
     // more instructions per collision (callgrind, box at area fraction 0.5: 2654 -> 2760).
+    // The heap steps under them (push, erase, rekey, sift_up) are forced inline too: with the
+    // list engine's extra call sites of update() GCC moved them out of line, and the cell
+    // engine lost 2-3% on crossing-heavy scenes (interleaved bench_events).
     [[gnu::always_inline]] void insert(std::uint32_t i, std::uint32_t where) {
         Node& node = node_[i];
         node.where = where;
@@ -334,7 +337,7 @@ class CalendarQueue {
         heap[slot] = item;
         node_[item.id].heap_position = static_cast<std::uint32_t>(slot);
     }
-    bool sift_up(std::vector<Item>& heap, std::size_t slot) {
+    [[gnu::always_inline]] bool sift_up(std::vector<Item>& heap, std::size_t slot) {
         const Item item = heap[slot];
         const std::size_t start = slot;
         while (slot > 0) {
@@ -346,7 +349,7 @@ class CalendarQueue {
         place(heap, slot, item);
         return slot != start;
     }
-    void sift_down(std::vector<Item>& heap, std::size_t slot) {
+    [[gnu::noinline]] void sift_down(std::vector<Item>& heap, std::size_t slot) {
         const Item item = heap[slot];
         const std::size_t size = heap.size();
         for (;;) {
@@ -359,18 +362,18 @@ class CalendarQueue {
         }
         place(heap, slot, item);
     }
-    void push(std::vector<Item>& heap, std::uint32_t i) {
+    [[gnu::always_inline]] void push(std::vector<Item>& heap, std::uint32_t i) {
         heap.push_back({node_[i].time, i});
         sift_up(heap, heap.size() - 1);
     }
-    void erase(std::vector<Item>& heap, std::size_t slot) {
+    [[gnu::always_inline]] void erase(std::vector<Item>& heap, std::size_t slot) {
         const Item last = heap.back();
         heap.pop_back();
         if (slot == heap.size()) return;
         heap[slot] = last;
         if (!sift_up(heap, slot)) sift_down(heap, slot);
     }
-    void rekey(std::vector<Item>& heap, std::uint32_t i, double t) {
+    [[gnu::always_inline]] void rekey(std::vector<Item>& heap, std::uint32_t i, double t) {
         const std::size_t slot = node_[i].heap_position;
         heap[slot].time = t;
         if (!sift_up(heap, slot)) sift_down(heap, slot);

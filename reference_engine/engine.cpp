@@ -440,43 +440,6 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
     predict(i, kind);
 }
 
-// The list engine: disk i's shell centred where it is now, in the cell of that point.
-void Engine::centre_list(std::uint32_t i) {
-    const double age = now_ - disk_[i].time;
-    double x = disk_[i].x + disk_[i].vx * age;
-    x -= width_ * std::floor(x / width_);
-    if (x >= width_) x = 0.0;
-    centre_[i] = {x, height_at(i, age)};
-    cell_[i] = grid_.locate(centre_[i].x, centre_[i].z);
-}
-
-// Every disk whose centre is within the list radius of disk i's goes on i's list and i on
-// its (cells at least that size: the 3 x 3 around i's centre hold them all). later_only: only
-// disks after i, so that the initial build adds each pair once.
-void Engine::find_neighbours(std::uint32_t i, bool later_only) {
-    const CellPlace p = cell_place(i);
-    const std::uint32_t row_low = p.row > 0 ? p.row - 1 : 0;
-    const std::uint32_t row_high = p.row + 1 < grid_.rows() ? p.row + 1 : p.row;
-    const Centre ci = centre_[i];
-    for (std::uint32_t r = row_low; r <= row_high; ++r)
-        for (const std::uint32_t c : {p.left, p.column, p.right})
-            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
-                 j = grid_.next(j)) {
-                if (j == i || (later_only && j < i)) continue;
-                const double dx = minimum_image(centre_[j].x - ci.x), dz = centre_[j].z - ci.z;
-                if (dx * dx + dz * dz < list_radius_ * list_radius_) lists_.add_pair(i, j);
-            }
-}
-
-void Engine::rebuild_list(std::uint32_t i) {
-    lists_.remove_disk(i);
-    grid_.remove(i, cell_[i]);
-    centre_list(i);
-    grid_.insert(i, cell_[i]);
-    find_neighbours(i, false);
-    ++search_counts_.shell_exits;
-}
-
 [[gnu::always_inline]] inline void Engine::offer(EarliestPairs& pairs, const Event& e) {
     auto earlier = [](const Event& a, const Event& b) {
         return a.time < b.time || (a.time == b.time && a.partner < b.partner);
@@ -498,7 +461,6 @@ void Engine::rebuild_list(std::uint32_t i) {
                                                          std::int32_t image_in_widths,
                                                          EarliestPairs& pairs) const {
     const Disk& dj = disk_[j];
-    ++pairs.checked;
     const double image = width_ * static_cast<double>(image_in_widths + dj.wraps);
     assert(image == nearest_image(dj.x + dj.vx * (now_ - dj.time) - d.x_now));
     // Both disks at the later of their local times. One of the two shifts is exactly 0, and
@@ -525,50 +487,14 @@ void Engine::rebuild_list(std::uint32_t i) {
 // is bounded by `reach` (its horizon event), so between two checks of a pair the relative x
 // displacement stays below width/2 - sigma and only the image nearest at the check can come
 // into contact.
-[[gnu::always_inline]] inline void Engine::search_all_pairs(const Predicting& d,
-                                                            EarliestPairs& pairs) const {
+[[gnu::always_inline]] inline std::uint32_t Engine::search_all_pairs(const Predicting& d,
+                                                                     EarliestPairs& pairs) const {
     for (std::uint32_t j = 0; j < disk_.size(); ++j) {
         if (j == d.i) continue;
         const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
         offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
     }
-}
-
-// The list engine: every disk on i's list, at its nearest image (the only one in reach: the
-// lists' centres are within sigma + shell, at most a third of the width).
-[[gnu::always_inline]] inline void Engine::search_list(const Predicting& d,
-                                                       EarliestPairs& pairs) const {
-    for (const std::uint32_t j : lists_.of(d.i)) {
-        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
-        offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
-    }
-}
-
-// The list engine's events other than pairs: the walls its shell can reach and its shell exit
-// (computed from now, like cell exits: it only decides when the list is rebuilt).
-[[gnu::always_inline]] inline Event Engine::wall_and_shell_exit_events(const Predicting& d) const {
-    Event other{never, 0, d.i, EventKind::none};
-    const Centre c = centre_[d.i];
-    const double h = shell_half_width_;
-    // A wall more than the shell's half-width beyond the shell (the square's; the circle's
-    // radius, used without gravity, is less than twice that) is reached only after the
-    // disk has left the shell: its time could never be the earliest.
-    const bool bottom = c.z - 2.0 * h<0.5, top = c.z + 2.0 * h> top_contact_height_;
-    consider_walls(d, bottom, top, other);
-    const double age = now_ - d.time;
-    double offset = d.x_now - c.x;
-    offset -= nearest_image(offset);
-    const double z_now = height_at(d.i, age);
-    const double vz_now = vertical_velocity_after(d.vz, gravity_, age);
-    if (gravity_ == 0.0) { // straight flights: the circle of radius 0.495 shell, a quadratic
-        consider(now_ + circle_exit_time(offset, z_now - c.z, d.vx, vz_now, 0.495 * shell_),
-                 EventKind::shell_exit, other);
-        return other;
-    }
-    consider(now_ + linear_exit_time(offset, d.vx, -h, h), EventKind::shell_exit, other);
-    consider(now_ + rise_time(c.z + h - z_now, vz_now, gravity_), EventKind::shell_exit, other);
-    consider(now_ + fall_time(z_now - (c.z - h), vz_now, gravity_), EventKind::shell_exit, other);
-    return other;
+    return static_cast<std::uint32_t>(disk_.size()) - 1;
 }
 
 // The oracle's events other than pairs: both walls, and the horizon of its all-pairs search.
@@ -639,19 +565,27 @@ Engine::oracle_wall_and_horizon_events(const Predicting& d) const {
     return other;
 }
 
-// Every disk in cell (c, r) but the predicted one, at the column's image.
-[[gnu::always_inline]] inline void Engine::scan_cell(const Predicting& d, std::uint32_t c,
-                                                     std::uint32_t r, std::int32_t image_in_widths,
-                                                     EarliestPairs& pairs) const {
+// Every disk in cell (c, r) but the predicted one, at the column's image. Returns how many
+// (the partner checks; counted in a register: counting into `pairs` cost ~2% at 0.5).
+[[gnu::always_inline]] inline std::uint32_t Engine::scan_cell(const Predicting& d, std::uint32_t c,
+                                                              std::uint32_t r,
+                                                              std::int32_t image_in_widths,
+                                                              EarliestPairs& pairs) const {
+    std::uint32_t checked = 0;
     for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none; j = grid_.next(j))
-        if (j != d.i) offer_partner(d, j, image_in_widths, pairs);
+        if (j != d.i) {
+            offer_partner(d, j, image_in_widths, pairs);
+            ++checked;
+        }
+    return checked;
 }
 
-[[gnu::always_inline]] inline void Engine::scan_row(const Predicting& d, const CellPlace& p,
-                                                    std::uint32_t r, EarliestPairs& pairs) const {
-    scan_cell(d, p.left, r, p.image_left, pairs);
-    scan_cell(d, p.column, r, p.image_centre, pairs);
-    scan_cell(d, p.right, r, p.image_right, pairs);
+[[gnu::always_inline]] inline std::uint32_t Engine::scan_row(const Predicting& d,
+                                                             const CellPlace& p, std::uint32_t r,
+                                                             EarliestPairs& pairs) const {
+    return scan_cell(d, p.left, r, p.image_left, pairs) +
+           scan_cell(d, p.column, r, p.image_centre, pairs) +
+           scan_cell(d, p.right, r, p.image_right, pairs);
 }
 
 // The two pairs kept from the last full search, a stale one (its partner has moved since)
@@ -668,15 +602,17 @@ Engine::oracle_wall_and_horizon_events(const Predicting& d) const {
 // cell crossing only the cells that came into reach are new: the pairs kept from the last
 // search are reused (kept_candidates). The order of the scans does not matter: offer() keeps
 // the two earliest by a total order (time, then partner), and each neighbour sits in one cell.
-[[gnu::always_inline]] inline void Engine::search_cells(const Predicting& d, const CellPlace& p,
-                                                        EventKind reason,
-                                                        EarliestPairs& pairs) const {
+[[gnu::always_inline]] inline std::uint32_t Engine::search_cells(const Predicting& d,
+                                                                 const CellPlace& p,
+                                                                 EventKind reason,
+                                                                 EarliestPairs& pairs) const {
     const std::uint32_t rows = grid_.rows();
     const std::uint32_t row_low = p.row > 0 ? p.row - 1 : 0;
     const std::uint32_t row_high = p.row + 1 < rows ? p.row + 1 : p.row;
+    std::uint32_t checked = 0;
     if (reason == EventKind::none) {
-        for (std::uint32_t r = row_low; r <= row_high; ++r) scan_row(d, p, r, pairs);
-        return;
+        for (std::uint32_t r = row_low; r <= row_high; ++r) checked += scan_row(d, p, r, pairs);
+        return checked;
     }
     pairs = kept_candidates(d.i);
     switch (reason) {
@@ -684,19 +620,21 @@ Engine::oracle_wall_and_horizon_events(const Predicting& d) const {
     case EventKind::cell_x_minus: {
         const bool to_right = reason == EventKind::cell_x_plus;
         for (std::uint32_t r = row_low; r <= row_high; ++r)
-            scan_cell(d, to_right ? p.right : p.left, r, to_right ? p.image_right : p.image_left,
-                      pairs);
+            checked += scan_cell(d, to_right ? p.right : p.left, r,
+                                 to_right ? p.image_right : p.image_left, pairs);
         break;
     }
     case EventKind::cell_z_plus:
     case EventKind::cell_z_minus: {
         const bool up = reason == EventKind::cell_z_plus;
-        if (up ? p.row + 1 < rows : p.row > 0) scan_row(d, p, up ? p.row + 1 : p.row - 1, pairs);
+        if (up ? p.row + 1 < rows : p.row > 0)
+            checked = scan_row(d, p, up ? p.row + 1 : p.row - 1, pairs);
         break;
     }
     default: // an invalidated pair: no new neighbours
         break;
     }
+    return checked;
 }
 
 // Event times that matter for the physics (pairs, walls) are computed from the disks' stored
@@ -722,25 +660,21 @@ void Engine::predict(std::uint32_t i, EventKind reason) {
     const Predicting d{i, di.time, di.x, di.z, di.vx, di.vz, di.x + di.vx * (now_ - di.time)};
     EarliestPairs pairs{{never, 0, i, EventKind::none}, {never, 0, i, EventKind::none}};
     Event other;
+    std::uint32_t checked = 0;
     if (options_.oracle) {
         other = oracle_wall_and_horizon_events(d);
-        search_all_pairs(d, pairs);
+        checked = search_all_pairs(d, pairs);
     } else if (lists()) {
-        // An invalidated pair reuses the kept pairs, as in the cell search: a disk that came
-        // onto the list since was checked against this one when it built its own list.
-        other = wall_and_shell_exit_events(d);
-        if (reason == EventKind::pair)
-            pairs = kept_candidates(i);
-        else
-            search_list(d, pairs);
+        other = list_events(d, reason, pairs);
+        checked = reason == EventKind::pair ? 0 : static_cast<std::uint32_t>(lists_.of(i).size());
     } else {
         const CellPlace place = cell_place(i);
         other = wall_and_cell_exit_events(d, place);
-        search_cells(d, place, reason, pairs);
+        checked = search_cells(d, place, reason, pairs);
     }
     candidate_[i] = pairs.first;
     runner_up_[i] = pairs.second;
-    search_counts_.partner_checks += pairs.checked;
+    search_counts_.partner_checks += checked;
     const Event& best = pairs.first.time < other.time ? pairs.first : other;
     assert(best.time >= now_);
     event_[i] = best;
@@ -888,6 +822,95 @@ EngineState Engine::state() const {
     s.counts = counts_;
     s.books = books_;
     return s;
+}
+
+// The list engine's own steps, at the end of the file: placed among the cell engine's hot
+// functions they shifted its code and measured it 2-3% slower (interleaved bench_events).
+
+// The list engine: disk i's shell centred where it is now, in the cell of that point.
+void Engine::centre_list(std::uint32_t i) {
+    const double age = now_ - disk_[i].time;
+    double x = disk_[i].x + disk_[i].vx * age;
+    x -= width_ * std::floor(x / width_);
+    if (x >= width_) x = 0.0;
+    centre_[i] = {x, height_at(i, age)};
+    cell_[i] = grid_.locate(centre_[i].x, centre_[i].z);
+}
+
+// Every disk whose centre is within the list radius of disk i's goes on i's list and i on
+// its (cells at least that size: the 3 x 3 around i's centre hold them all). later_only: only
+// disks after i, so that the initial build adds each pair once.
+void Engine::find_neighbours(std::uint32_t i, bool later_only) {
+    const CellPlace p = cell_place(i);
+    const std::uint32_t row_low = p.row > 0 ? p.row - 1 : 0;
+    const std::uint32_t row_high = p.row + 1 < grid_.rows() ? p.row + 1 : p.row;
+    const Centre ci = centre_[i];
+    for (std::uint32_t r = row_low; r <= row_high; ++r)
+        for (const std::uint32_t c : {p.left, p.column, p.right})
+            for (std::uint32_t j = grid_.first(grid_.cell(c, r)); j != CellGrid::none;
+                 j = grid_.next(j)) {
+                if (j == i || (later_only && j < i)) continue;
+                const double dx = minimum_image(centre_[j].x - ci.x), dz = centre_[j].z - ci.z;
+                if (dx * dx + dz * dz < list_radius_ * list_radius_) lists_.add_pair(i, j);
+            }
+}
+
+[[gnu::noinline]] void Engine::rebuild_list(std::uint32_t i) {
+    lists_.remove_disk(i);
+    grid_.remove(i, cell_[i]);
+    centre_list(i);
+    grid_.insert(i, cell_[i]);
+    find_neighbours(i, false);
+    ++search_counts_.shell_exits;
+}
+
+// The list engine: every disk on i's list, at its nearest image (the only one in reach: the
+// lists' centres are within sigma + shell, at most a third of the width).
+void Engine::search_list(const Predicting& d, EarliestPairs& pairs) const {
+    for (const std::uint32_t j : lists_.of(d.i)) {
+        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
+        offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
+    }
+}
+
+// The list engine's events other than pairs: the walls its shell can reach and its shell exit
+// (computed from now, like cell exits: it only decides when the list is rebuilt).
+Event Engine::wall_and_shell_exit_events(const Predicting& d) const {
+    Event other{never, 0, d.i, EventKind::none};
+    const Centre c = centre_[d.i];
+    const double h = shell_half_width_;
+    // A wall more than the shell's half-width beyond the shell (the square's; the circle's
+    // radius, used without gravity, is less than twice that) is reached only after the
+    // disk has left the shell: its time could never be the earliest.
+    const bool bottom = c.z - 2.0 * h<0.5, top = c.z + 2.0 * h> top_contact_height_;
+    consider_walls(d, bottom, top, other);
+    const double age = now_ - d.time;
+    double offset = d.x_now - c.x;
+    offset -= nearest_image(offset);
+    const double z_now = height_at(d.i, age);
+    const double vz_now = vertical_velocity_after(d.vz, gravity_, age);
+    if (gravity_ == 0.0) { // straight flights: the circle of radius 0.495 shell, a quadratic
+        consider(now_ + circle_exit_time(offset, z_now - c.z, d.vx, vz_now, 0.495 * shell_),
+                 EventKind::shell_exit, other);
+        return other;
+    }
+    consider(now_ + linear_exit_time(offset, d.vx, -h, h), EventKind::shell_exit, other);
+    consider(now_ + rise_time(c.z + h - z_now, vz_now, gravity_), EventKind::shell_exit, other);
+    consider(now_ + fall_time(z_now - (c.z - h), vz_now, gravity_), EventKind::shell_exit, other);
+    return other;
+}
+
+// The list engine's prediction, out of line (the cell engine's predict() stays as small as it
+// was). An invalidated pair reuses the kept pairs, as in the cell
+// search: a disk that came onto the list since was checked against this one when it built its
+// own list.
+[[gnu::noinline]] Event Engine::list_events(const Predicting& d, EventKind reason,
+                                            EarliestPairs& pairs) const {
+    if (reason == EventKind::pair)
+        pairs = kept_candidates(d.i);
+    else
+        search_list(d, pairs);
+    return wall_and_shell_exit_events(d);
 }
 
 } // namespace gfdr

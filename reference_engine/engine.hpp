@@ -185,7 +185,6 @@ class Engine {
     // The two earliest pair events found so far (ties to the lower partner).
     struct EarliestPairs {
         Event first, second;
-        std::uint32_t checked = 0; // partners checked in this prediction
     };
     static void offer(EarliestPairs& pairs, const Event& e);
     EarliestPairs kept_candidates(std::uint32_t i) const;
@@ -203,13 +202,14 @@ class Engine {
     CellPlace cell_place(std::uint32_t i) const;
     void offer_partner(const Predicting& d, std::uint32_t j, std::int32_t image_in_widths,
                        EarliestPairs& pairs) const;
-    void search_all_pairs(const Predicting& d, EarliestPairs& pairs) const;
-    void search_cells(const Predicting& d, const CellPlace& p, EventKind reason,
-                      EarliestPairs& pairs) const;
-    void scan_cell(const Predicting& d, std::uint32_t c, std::uint32_t r,
-                   std::int32_t image_in_widths, EarliestPairs& pairs) const;
-    void scan_row(const Predicting& d, const CellPlace& p, std::uint32_t r,
-                  EarliestPairs& pairs) const;
+    std::uint32_t search_all_pairs(const Predicting& d, EarliestPairs& pairs) const;
+    // The searches return how many partners they checked.
+    std::uint32_t search_cells(const Predicting& d, const CellPlace& p, EventKind reason,
+                               EarliestPairs& pairs) const;
+    std::uint32_t scan_cell(const Predicting& d, std::uint32_t c, std::uint32_t r,
+                            std::int32_t image_in_widths, EarliestPairs& pairs) const;
+    std::uint32_t scan_row(const Predicting& d, const CellPlace& p, std::uint32_t r,
+                           EarliestPairs& pairs) const;
     // A pair event whose partner's velocity has not changed since it was predicted.
     bool current(const Event& e) const {
         return e.kind == EventKind::pair && disk_[e.partner].counter == e.partner_counter;
@@ -224,6 +224,7 @@ class Engine {
     void rebuild_list(std::uint32_t i);
     Event wall_and_shell_exit_events(const Predicting& d) const;
     void search_list(const Predicting& d, EarliestPairs& pairs) const;
+    Event list_events(const Predicting& d, EventKind reason, EarliestPairs& pairs) const;
     void apply_gravity_step();
     void check_stall(std::uint32_t i, std::uint32_t j);
     void reorigin_clock();
@@ -268,12 +269,6 @@ class Engine {
     std::vector<Event> candidate_;
     std::vector<Event> runner_up_; // the next best, or a lower bound on it
     CellGrid grid_;
-    struct Centre {
-        double x, z;
-    };
-    std::vector<Centre> centre_; // the list engine: where each disk's list was built
-    NeighbourLists lists_;
-    double shell_ = 0.0, shell_half_width_ = 0.0, list_radius_ = 0.0;
     HeapQueue heap_queue_;
     CalendarQueue calendar_queue_;
     ScanQueue scan_queue_;
@@ -281,9 +276,17 @@ class Engine {
     bool gravity_step_done_ = false;
     std::uint64_t same_time_events_ = 0;
     EventCounts counts_;
-    SearchCounts search_counts_;
     Bookkeeping books_;
     std::vector<LoggedEvent>* log_ = nullptr;
+    SearchCounts search_counts_;
+    // The list engine (last: the cell engine's hot members keep the offsets they had before
+    // the lists, which measured 2-3% faster):
+    struct Centre {
+        double x, z;
+    };
+    std::vector<Centre> centre_; // the list engine: where each disk's list was built
+    NeighbourLists lists_;
+    double shell_ = 0.0, shell_half_width_ = 0.0, list_radius_ = 0.0;
 };
 
 } // namespace gfdr
