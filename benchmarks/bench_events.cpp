@@ -156,46 +156,23 @@ std::vector<Case> all_cases() {
     }
     // The neighbour-list engine against cells: the same columns and boxes at several shells.
     for (const double shell : {0.2, 0.4, 0.8, 1.6}) {
-        const std::string suffix = "/lists:" + number(shell);
-        auto column = [&](const std::string& name, const std::string& toml, double interval) {
-            cases.push_back({name + suffix,
-                             toml,
-                             false,
-                             name + ".tsv",
-                             20.0,
-                             interval,
-                             1.0,
-                             gfdr::QueueKind::calendar,
-                             {},
-                             shell});
+        auto lists = [&](const std::string& name, const std::string& toml, bool generated,
+                         const std::string& stationary, double interval) {
+            Case c{name + "/lists:" + number(shell), toml, generated, stationary, 20.0, interval};
+            c.shell = shell;
+            cases.push_back(c);
         };
-        column("paper_r1_g1e-2", "paper_r1_g1e-2.toml", 2.0);
-        column("paper_r0.99_g1e-3", "paper_r0.99_g1e-3.toml", 0.5);
-        column("paper_r0.998_g1e-3", "paper_r0.998_g1e-3.toml", 20.0);
+        lists("paper_r1_g1e-2", "paper_r1_g1e-2.toml", false, "paper_r1_g1e-2.tsv", 2.0);
+        lists("paper_r0.99_g1e-3", "paper_r0.99_g1e-3.toml", false, "paper_r0.99_g1e-3.tsv", 0.5);
+        lists("paper_r0.998_g1e-3", "paper_r0.998_g1e-3.toml", false, "paper_r0.998_g1e-3.tsv",
+              20.0);
         for (const auto& [phi, interval] : std::vector<std::pair<const char*, double>>{
                  {"0.05", 2.0}, {"0.2", 1.0}, {"0.5", 0.2}, {"0.7", 0.05}})
-            cases.push_back({std::string("box_phi") + phi + suffix,
-                             std::string("box_phi") + phi + ".toml",
-                             false,
-                             "",
-                             20.0,
-                             interval,
-                             1.0,
-                             gfdr::QueueKind::calendar,
-                             {},
-                             shell});
+            lists(std::string("box_phi") + phi, std::string("box_phi") + phi + ".toml", false, "",
+                  interval);
         for (const auto& [phi, interval] :
              std::vector<std::pair<double, double>>{{0.1, 1.5}, {0.15, 1.0}, {0.34, 0.3}})
-            cases.push_back({"box_phi" + number(phi) + suffix,
-                             closed_box(5000, phi, 100.0),
-                             true,
-                             "",
-                             20.0,
-                             interval,
-                             1.0,
-                             gfdr::QueueKind::calendar,
-                             {},
-                             shell});
+            lists("box_phi" + number(phi), closed_box(5000, phi, 100.0), true, "", interval);
     }
     // The closed box at the mean density of the paper's r = 0.99 column in its stationary
     // state: the area fraction of the 1-sigma layer each disk is in, averaged over the disks,
