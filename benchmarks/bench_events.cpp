@@ -79,7 +79,7 @@ void run_case(benchmark::State& state, const Case& c) {
     engine.advance_to(c.warmup);
     const gfdr::EventCounts before = engine.counts();
     const gfdr::SearchCounts search_before = engine.search_counts();
-    for (auto _ : state) engine.advance_to(engine.time() + c.interval);
+    for ([[maybe_unused]] auto _ : state) engine.advance_to(engine.time() + c.interval);
     const gfdr::EventCounts& after = engine.counts();
     const gfdr::SearchCounts& search_after = engine.search_counts();
     const auto events = static_cast<double>(after.events - before.events);

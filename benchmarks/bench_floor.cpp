@@ -53,7 +53,7 @@ void partner_check(benchmark::State& state) {
         std::uint32_t partner;
     } first{gfdr::never, 0}, second{gfdr::never, 0};
     std::uint32_t k = 0;
-    for (auto _ : state) {
+    for ([[maybe_unused]] auto _ : state) {
         const std::uint32_t j = k++ & 1023u;
         const DiskState& p = partners[j];
         const double reference = std::max(d.time, p.time);
@@ -86,11 +86,12 @@ void cell_exits(benchmark::State& state) {
     std::uniform_real_distribution<double> offset(0.0, 1.0);
     std::normal_distribution<double> velocity;
     std::vector<DiskState> disks;
+    disks.reserve(1024);
     for (int k = 0; k < 1024; ++k)
         disks.push_back({offset(random), offset(random), velocity(random), velocity(random), 0.0});
     const double gravity = 1e-3;
     std::uint32_t k = 0;
-    for (auto _ : state) {
+    for ([[maybe_unused]] auto _ : state) {
         const DiskState& d = disks[k++ & 1023u];
         const double x_exit = gfdr::linear_exit_time(d.x, d.vx, 0.0, 1.0);
         const double up = gfdr::rise_time(1.0 - d.z, d.vz, gravity);
@@ -112,7 +113,7 @@ void queue_hold(benchmark::State& state) {
     std::vector<double> increments(4096);
     for (double& v : increments) v = increment(random);
     std::uint32_t k = 0;
-    for (auto _ : state) {
+    for ([[maybe_unused]] auto _ : state) {
         const std::uint32_t i = queue.top();
         queue.update(i, queue.top_time() + increments[k++ & 4095u]);
     }
@@ -137,9 +138,10 @@ void collision(benchmark::State& state) {
     }
     std::vector<DiskState> out(2048, DiskState{0.0, 0.0, 0.0, 0.0, 0.0});
     std::uint32_t k = 0;
-    for (auto _ : state) {
+    for ([[maybe_unused]] auto _ : state) {
         const Contact& c = contacts[k & 1023u];
-        DiskState &a = out[2 * (k & 1023u)], &b = out[2 * (k & 1023u) + 1];
+        const std::size_t slot = 2 * static_cast<std::size_t>(k & 1023u);
+        DiskState &a = out[slot], &b = out[slot + 1];
         ++k;
         const gfdr::ImpulseResult impulse = gfdr::collision_impulse(c.dx, c.dz, c.dvx, c.dvz, 0.99);
         a.vx += impulse.dvx_i;

@@ -154,7 +154,7 @@ void hold(benchmark::State& state, Increments kind) {
         for (std::size_t w = 0; w < std::max<std::size_t>(n, 65536); ++w) model.hold_once(table);
     }
     constexpr int batch = 1024;
-    for (auto _ : state)
+    for ([[maybe_unused]] auto _ : state)
         for (int b = 0; b < batch; ++b) model.hold_once(table);
     benchmark::DoNotOptimize(model.queue.top());
     report(state, static_cast<double>(state.iterations()) * batch);
@@ -166,7 +166,7 @@ void replay(benchmark::State& state) {
     const auto n = static_cast<std::uint32_t>(r.initial.size());
     Queue queue;
     std::uint64_t sink = 0;
-    for (auto _ : state) {
+    for ([[maybe_unused]] auto _ : state) {
         // Excluded: loading the queue and the first step, which triggers the calendar's sizing
         // (the engine does this once per run, not once per 10^4 events).
         state.PauseTiming();
@@ -199,7 +199,7 @@ const bool registered = [] {
     for (const Increments kind :
          {Increments::exponential, Increments::log_uniform, Increments::recorded}) {
         const std::string suffix = std::string("/") + increments_name(kind);
-        auto add = [&](const char* queue, auto function, std::vector<std::int64_t> sizes) {
+        auto add = [&](const char* queue, auto function, const std::vector<std::int64_t>& sizes) {
             auto* b = benchmark::RegisterBenchmark((std::string("hold/") + queue + suffix).c_str(),
                                                    [=](benchmark::State& s) { function(s, kind); });
             for (const std::int64_t n : sizes) b->Arg(n);

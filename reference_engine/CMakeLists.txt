@@ -29,8 +29,3 @@ if(GFDR_ENGINE_ONLY)
 endif()
 add_subdirectory(tests)
 add_subdirectory(fuzz)
-
-# clang-tidy over the engine with the checked-in .clang-tidy (any finding fails; label lint, in
-# the release preset only: it reads this build's compile_commands.json).
-add_test(NAME engine_clang_tidy COMMAND bash ${PROJECT_SOURCE_DIR}/tools/run_clang_tidy.sh)
-set_tests_properties(engine_clang_tidy PROPERTIES LABELS lint ENVIRONMENT GFDR_TIDY_BUILD_DIR=${CMAKE_BINARY_DIR})

@@ -21,6 +21,15 @@ add_test(NAME source_format_has_power COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/t
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(source_format source_format_has_power PROPERTIES LABELS unit)
 
+# clang-tidy over every source of this build with the checked-in .clang-tidy (any finding fails;
+# label lint: it reads this build's compile_commands.json, so the release preset runs it), and
+# the runner's own check that it reports a finding.
+add_test(NAME clang_tidy
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_clang_tidy.py --build ${CMAKE_BINARY_DIR})
+set_tests_properties(clang_tidy PROPERTIES LABELS lint TIMEOUT 1500 COST 10000)
+add_test(NAME clang_tidy_has_power COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/clang_tidy_test.sh)
+set_tests_properties(clang_tidy_has_power PROPERTIES LABELS unit)
+
 # Label programs, and the programs by path: the sanitizer job builds (in Debug with ASan) every
 # $<TARGET_FILE> named in a file with unit tests, and verify and reproduce are not unit-tested.
 add_test(NAME version_flag

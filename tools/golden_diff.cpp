@@ -255,6 +255,37 @@ void chi_square_check(const std::string& name, const std::string& column,
                 name.c_str(), column.c_str(), z.size(), sum, limit, k, dof, rate);
 }
 
+// Row r of the two tables, cell by cell; each finite z joins its column's list.
+void compare_row(const std::string& name, const Table& fresh, const Table& golden,
+                 const Layout& layout, std::size_t r, const Options& options, double z_max,
+                 std::vector<std::vector<double>>& column_z, Tally& tally) {
+    const bool power_row = layout.power_row(r);
+    const bool edge = r == 0 || r + 1 == golden.cells.size();
+    for (std::size_t c = 0; c < golden.columns.size(); ++c) {
+        const std::string& column = golden.columns[c];
+        if (options.skipped.count(column) || c >= golden.cells[r].size() ||
+            c >= fresh.cells[r].size())
+            continue;
+        if (power_row && static_cast<int>(c) != layout.passed &&
+            static_cast<int>(c) != layout.power)
+            continue;
+        if (options.edge_nan && edge &&
+            (std::isnan(parse(fresh.cells[r][c])) || std::isnan(parse(golden.cells[r][c])))) {
+            ++tally.edge_skipped;
+            continue;
+        }
+        ++tally.compared;
+        const Verdict v = compare_cell(fresh, layout, r, c, options, z_max);
+        if (std::isfinite(v.z)) column_z[c].push_back(v.z);
+        if (!v.same) {
+            ++tally.differences;
+            std::printf("%s row %zu column %s: new %s, golden %s (%s)\n", name.c_str(), r + 1,
+                        column.c_str(), fresh.cells[r][c].c_str(), golden.cells[r][c].c_str(),
+                        v.detail.empty() ? "exact" : v.detail.c_str());
+        }
+    }
+}
+
 void compare_table(const std::string& name, const Table& fresh, const Table& golden,
                    const Options& options, double z_max, double column_rate, Tally& tally) {
     if (fresh.columns != golden.columns) {
@@ -270,33 +301,8 @@ void compare_table(const std::string& name, const Table& fresh, const Table& gol
     }
     const Layout layout(golden, options);
     std::vector<std::vector<double>> column_z(golden.columns.size());
-    for (std::size_t r = 0; r < golden.cells.size(); ++r) {
-        const bool power_row = layout.power_row(r);
-        for (std::size_t c = 0; c < golden.columns.size(); ++c) {
-            const std::string& column = golden.columns[c];
-            if (options.skipped.count(column) || c >= golden.cells[r].size() ||
-                c >= fresh.cells[r].size())
-                continue;
-            if (power_row && static_cast<int>(c) != layout.passed &&
-                static_cast<int>(c) != layout.power)
-                continue;
-            const bool edge = r == 0 || r + 1 == golden.cells.size();
-            if (options.edge_nan && edge &&
-                (std::isnan(parse(fresh.cells[r][c])) || std::isnan(parse(golden.cells[r][c])))) {
-                ++tally.edge_skipped;
-                continue;
-            }
-            ++tally.compared;
-            const Verdict v = compare_cell(fresh, layout, r, c, options, z_max);
-            if (std::isfinite(v.z)) column_z[c].push_back(v.z);
-            if (!v.same) {
-                ++tally.differences;
-                std::printf("%s row %zu column %s: new %s, golden %s (%s)\n", name.c_str(), r + 1,
-                            column.c_str(), fresh.cells[r][c].c_str(), golden.cells[r][c].c_str(),
-                            v.detail.empty() ? "exact" : v.detail.c_str());
-            }
-        }
-    }
+    for (std::size_t r = 0; r < golden.cells.size(); ++r)
+        compare_row(name, fresh, golden, layout, r, options, z_max, column_z, tally);
     if (layout.passed >= 0) return; // a checks table: its rows are different quantities
     for (std::size_t c = 0; c < golden.columns.size(); ++c)
         if (!options.skipped.count(golden.columns[c]) &&
@@ -304,20 +310,25 @@ void compare_table(const std::string& name, const Table& fresh, const Table& gol
             chi_square_check(name, golden.columns[c], column_z[c], options, column_rate, tally);
 }
 
-// The options of OLD/compare.toml (see the header). Throws ConfigError naming the field and its
-// valid range.
-void read_compare_file(const fs::path& path, Options& options) {
+// OLD/compare.toml, parsed, with the one way its fields fail.
+struct CompareFile {
+    fs::path path;
     toml::table file;
-    try {
-        file = toml::parse_file(path.string());
-    } catch (const toml::parse_error& error) {
-        throw gfdr::ConfigError(path.string() + ": " + std::string(error.description()));
-    }
-    auto fail = [&](const std::string& field, const std::string& range) {
+
+    [[noreturn]] void fail(const std::string& field, const std::string& range) const {
         throw gfdr::ConfigError(path.string() + ": " + field + ": expected " + range);
-    };
-    auto prefix_table = [&](const char* key, double minimum,
-                            std::vector<std::pair<std::string, double>>& out) {
+    }
+    void check_known_keys() const {
+        static const std::set<std::string> known{"error_blocks", "edge_nan", "skip",
+                                                 "partner",      "kurtosis", "rows_per_dof"};
+        for (const auto& [key, value] : file)
+            if (!known.count(std::string(key.str())))
+                fail(std::string(key.str()),
+                     "one of error_blocks, edge_nan, skip, partner, kurtosis, rows_per_dof");
+    }
+    // {PREFIX = K} with K >= minimum.
+    void read_prefix_table(const char* key, double minimum,
+                           std::vector<std::pair<std::string, double>>& out) const {
         if (!file.contains(key)) return;
         const toml::table* t = file[key].as_table();
         if (!t) fail(key, "a table {PREFIX = K}");
@@ -326,47 +337,56 @@ void read_compare_file(const fs::path& path, Options& options) {
             if (!v || !(*v >= minimum) || std::isinf(*v))
                 fail(std::string(key) + "." + std::string(prefix.str()),
                      "a number in [" + std::to_string(minimum) + ", inf)");
-            out.push_back({std::string(prefix.str()), *v});
+            out.emplace_back(std::string(prefix.str()), *v);
         }
-    };
-    for (const auto& [key, value] : file) {
-        static const std::set<std::string> known{"error_blocks", "edge_nan", "skip",
-                                                 "partner",      "kurtosis", "rows_per_dof"};
-        if (!known.count(std::string(key.str())))
-            fail(std::string(key.str()),
-                 "one of error_blocks, edge_nan, skip, partner, kurtosis, rows_per_dof");
     }
-    if (file.contains("error_blocks")) {
-        const auto r = file["error_blocks"].value<std::int64_t>();
-        if (!r || *r < 0) fail("error_blocks", "an integer >= 0");
-        options.error_blocks = static_cast<int>(*r);
-    }
-    if (file.contains("edge_nan")) {
-        const auto b = file["edge_nan"].value<bool>();
-        if (!b) fail("edge_nan", "true or false");
-        options.edge_nan = *b;
-    }
-    if (file.contains("skip")) {
+    void read_skip(std::set<std::string>& skipped) const {
+        if (!file.contains("skip")) return;
         const toml::array* a = file["skip"].as_array();
         if (!a) fail("skip", "an array of column names");
         for (const auto& v : *a) {
             const auto name = v.value<std::string>();
             if (!name) fail("skip", "an array of column names");
-            options.skipped.insert(*name);
+            skipped.insert(*name);
         }
     }
-    if (file.contains("partner")) {
+    void read_partners(std::map<std::string, std::string>& partner_of) const {
+        if (!file.contains("partner")) return;
         const toml::table* t = file["partner"].as_table();
         if (!t) fail("partner", "a table {COLUMN = \"ERROR_COLUMN\"}");
         for (const auto& [column, value] : *t) {
             const auto error = value.value<std::string>();
             if (!error || error->empty())
                 fail("partner." + std::string(column.str()), "an error column's name");
-            options.partner_of[std::string(column.str())] = *error;
+            partner_of[std::string(column.str())] = *error;
         }
     }
-    prefix_table("kurtosis", 1.0, options.kurtosis_prefix);
-    prefix_table("rows_per_dof", 1.0, options.rows_per_dof);
+};
+
+// The options of OLD/compare.toml (see the header). Throws ConfigError naming the field and its
+// valid range.
+void read_compare_file(const fs::path& path, Options& options) {
+    CompareFile f{path, {}};
+    try {
+        f.file = toml::parse_file(path.string());
+    } catch (const toml::parse_error& error) {
+        throw gfdr::ConfigError(path.string() + ": " + std::string(error.description()));
+    }
+    f.check_known_keys();
+    if (f.file.contains("error_blocks")) {
+        const auto r = f.file["error_blocks"].value<std::int64_t>();
+        if (!r || *r < 0) f.fail("error_blocks", "an integer >= 0");
+        options.error_blocks = static_cast<int>(*r);
+    }
+    if (f.file.contains("edge_nan")) {
+        const auto b = f.file["edge_nan"].value<bool>();
+        if (!b) f.fail("edge_nan", "true or false");
+        options.edge_nan = *b;
+    }
+    f.read_skip(options.skipped);
+    f.read_partners(options.partner_of);
+    f.read_prefix_table("kurtosis", 1.0, options.kurtosis_prefix);
+    f.read_prefix_table("rows_per_dof", 1.0, options.rows_per_dof);
 }
 
 // The file's options with the command line's added: flags and lists add, a value set on the
@@ -477,10 +497,10 @@ std::vector<std::pair<fs::path, fs::path>> table_pairs(const std::string& new_pa
     if (fs::is_directory(old_path)) {
         for (const auto& entry : fs::directory_iterator(old_path))
             if (entry.path().extension() == ".tsv")
-                pairs.push_back({fs::path(new_path) / entry.path().filename(), entry.path()});
+                pairs.emplace_back(fs::path(new_path) / entry.path().filename(), entry.path());
         std::sort(pairs.begin(), pairs.end());
     } else {
-        pairs.push_back({new_path, old_path});
+        pairs.emplace_back(new_path, old_path);
     }
     if (pairs.empty()) throw gfdr::ConfigError(old_path + ": no .tsv tables to compare");
     return pairs;

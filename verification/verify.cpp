@@ -139,6 +139,7 @@ void write_outputs(const fs::path& dir, const nlohmann::json& summary, const Cas
     for (const Table& t : result.tables) texts.emplace_back(t.name + ".tsv", table_text(t));
     texts.emplace_back("summary.json", summary.dump(2) + "\n");
     std::vector<gfdr::OutputFile> files;
+    files.reserve(texts.size());
     for (const auto& [name, text] : texts) files.push_back({name, text});
     gfdr::write_files_atomically(dir, files);
 }

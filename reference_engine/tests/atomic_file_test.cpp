@@ -59,7 +59,8 @@ class AtomicFile : public ::testing::Test {
         return "";
     }
 
-    fs::path dir_;
+    fs::path
+        dir_; // NOLINT(misc-non-private-member-variables-in-classes): the fixture's tests use it
 };
 
 TEST_F(AtomicFile, WritesTheExactBytesAndLeavesNoTemporary) {

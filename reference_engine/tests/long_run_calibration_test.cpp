@@ -20,7 +20,7 @@ TEST(LongRunCalibration, WelchTOfTheOracleComparisonSpreadsAsStudentT) {
     double dof = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
         Scene scene = test::scene_from(test::inelastic_column);
-        scene.seed = static_cast<std::uint64_t>(1000 + 10 * seed);
+        scene.seed = 1000 + 10 * static_cast<std::uint64_t>(seed);
         Scene other = scene;   // the oracle from its own initial state, as the unit test runs it
         other.seed += 1000000; // (each side takes 10 consecutive seeds)
         const auto [k, z] = test::long_run_scores(scene, false, other, true);

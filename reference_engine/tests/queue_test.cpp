@@ -185,17 +185,18 @@ std::string case_name(const ::testing::TestParamInfo<RandomCase>& info) {
 
 class RandomWorkload : public ::testing::TestWithParam<RandomCase> {};
 
-// A mix of the engine's operations and harsher ones: pops re-inserted later (55%), updates of
-// other entries moved earlier or later (30%), entries sent to +infinity (5%), entries moved
-// before the current top (5%), whole-queue re-draws (gravity step, 0.1%) and clock shifts in
-// index, reverse or random order (0.2%). Full pop orders are compared at eight checkpoints.
-TEST_P(RandomWorkload, AllQueuesPopInSortedOrder) {
-    const RandomCase c = GetParam();
-    std::mt19937_64 random(c.seed);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    Harness h(c.size);
+// A random workload's state: the queues under test, the random stream and the clock.
+struct Workload {
+    RandomCase c;
+    std::mt19937_64 random;
+    std::uniform_real_distribution<double> uniform{0.0, 1.0};
+    Harness h;
     double now = 0.0;
-    auto draw = [&]() {
+
+    explicit Workload(const RandomCase& random_case)
+        : c(random_case), random(random_case.seed), h(random_case.size) {}
+
+    double draw() {
         const double u = uniform(random);
         switch (c.spread) {
         case Spread::uniform:
@@ -208,43 +209,65 @@ TEST_P(RandomWorkload, AllQueuesPopInSortedOrder) {
             return u < 0.25 ? infinity : now - std::log1p(-uniform(random));
         }
         return now;
-    };
-    for (std::uint32_t i = 0; i < c.size; ++i) ASSERT_TRUE(h.update(i, draw()));
-    ASSERT_TRUE(h.check_all());
+    }
 
-    const int operations = 40000;
-    for (int k = 0; k < operations; ++k) {
+    // Clock re-origin by floor(now), the entries shifted in index, reverse or random order.
+    ::testing::AssertionResult shift_clock(double r) {
+        std::vector<std::uint32_t> order(c.size);
+        for (std::uint32_t j = 0; j < c.size; ++j) order[j] = j;
+        if (r < 0.9517)
+            std::reverse(order.begin(), order.end());
+        else if (r < 0.9523)
+            std::shuffle(order.begin(), order.end(), random);
+        const double amount = std::floor(now);
+        auto result = h.shift(amount, order);
+        now -= amount;
+        return result;
+    }
+
+    // One operation of the mix (see the test).
+    ::testing::AssertionResult operate() {
         const double r = uniform(random);
         const auto i = static_cast<std::uint32_t>(random() % c.size);
         if (r < 0.55) { // pop and re-insert (hold)
             if (std::isfinite(h.top_time())) now = std::max(now, h.top_time());
-            ASSERT_TRUE(h.update(h.top(), draw()));
-        } else if (r < 0.85) { // invalidation: another entry moves earlier or later
+            return h.update(h.top(), draw());
+        }
+        if (r < 0.85) { // invalidation: another entry moves earlier or later
             const double old = h.time(i);
             const double t = std::isfinite(old) && old > now && uniform(random) < 0.5
                                  ? now + uniform(random) * (old - now)
                                  : draw();
-            ASSERT_TRUE(h.update(i, t));
-        } else if (r < 0.90) {
-            ASSERT_TRUE(h.update(i, infinity));
-        } else if (r < 0.95) { // earlier than the top (not in the engine; the interface allows it)
-            const double top = std::isfinite(h.top_time()) ? h.top_time() : now;
-            ASSERT_TRUE(h.update(i, top - uniform(random)));
-        } else if (r < 0.951) { // all trajectories change at once (gravity step)
-            for (std::uint32_t j = 0; j < c.size; ++j) ASSERT_TRUE(h.update(j, draw()));
-        } else if (r < 0.953 && now >= 1.0) { // clock re-origin
-            std::vector<std::uint32_t> order(c.size);
-            for (std::uint32_t j = 0; j < c.size; ++j) order[j] = j;
-            if (r < 0.9517)
-                std::reverse(order.begin(), order.end());
-            else if (r < 0.9523)
-                std::shuffle(order.begin(), order.end(), random);
-            const double amount = std::floor(now);
-            ASSERT_TRUE(h.shift(amount, order));
-            now -= amount;
+            return h.update(i, t);
         }
+        if (r < 0.90) return h.update(i, infinity);
+        if (r < 0.95) { // earlier than the top (not in the engine; the interface allows it)
+            const double top = std::isfinite(h.top_time()) ? h.top_time() : now;
+            return h.update(i, top - uniform(random));
+        }
+        if (r < 0.951) { // all trajectories change at once (gravity step)
+            for (std::uint32_t j = 0; j < c.size; ++j)
+                if (auto result = h.update(j, draw()); !result) return result;
+            return ::testing::AssertionSuccess();
+        }
+        if (r < 0.953 && now >= 1.0) return shift_clock(r);
+        return ::testing::AssertionSuccess();
+    }
+};
+
+// A mix of the engine's operations and harsher ones: pops re-inserted later (55%), updates of
+// other entries moved earlier or later (30%), entries sent to +infinity (5%), entries moved
+// before the current top (5%), whole-queue re-draws (gravity step, 0.1%) and clock shifts in
+// index, reverse or random order (0.2%). Full pop orders are compared at eight checkpoints.
+TEST_P(RandomWorkload, AllQueuesPopInSortedOrder) {
+    Workload w(GetParam());
+    for (std::uint32_t i = 0; i < w.c.size; ++i) ASSERT_TRUE(w.h.update(i, w.draw()));
+    ASSERT_TRUE(w.h.check_all());
+    const int operations = 40000;
+    for (int k = 0; k < operations; ++k) {
+        ASSERT_TRUE(w.operate()) << "at operation " << k;
         if ((k + 1) % (operations / 8) == 0) {
-            ASSERT_TRUE(h.check_all()) << "at operation " << k;
+            ASSERT_TRUE(w.h.check_all()) << "at operation " << k;
         }
     }
 }

@@ -16,7 +16,7 @@ gravity = 0.1
 duration = 10.0
 )";
 
-std::string error_of(const std::string& text, std::vector<SceneOverride> overrides = {}) {
+std::string error_of(const std::string& text, const std::vector<SceneOverride>& overrides = {}) {
     try {
         parse_scene(text, "bad.toml", overrides);
     } catch (const ConfigError& error) {
@@ -26,7 +26,7 @@ std::string error_of(const std::string& text, std::vector<SceneOverride> overrid
 }
 
 void expect_error(const std::string& text, const std::vector<std::string>& fragments,
-                  std::vector<SceneOverride> overrides = {}) {
+                  const std::vector<SceneOverride>& overrides = {}) {
     const std::string message = error_of(text, overrides);
     ASSERT_FALSE(message.empty()) << "accepted:\n" << text;
     EXPECT_EQ(message.find('\n'), std::string::npos) << "more than one line: " << message;
@@ -81,7 +81,7 @@ TEST(Scene, CellSizeZeroOrAtLeastOneDisk) {
 // The automatic cell size (numerics.cell_size = 0, the default) follows the rule of
 // docs/performance.md, measured by bench_events; explicit sizes are kept.
 TEST(Scene, AutomaticCellSize) {
-    auto parse = [](const std::string& text, std::vector<SceneOverride> overrides = {}) {
+    auto parse = [](const std::string& text, const std::vector<SceneOverride>& overrides = {}) {
         return parse_scene(text, "auto.toml", overrides);
     };
     const std::string box = "[system]\nparticles = 5000\nwidth = 100.0\ngravity = 0.0\n"

@@ -33,7 +33,7 @@ std::vector<std::string> data_rows(const std::string& text) {
 }
 
 fs::path run_to(const Scene& scene, const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("gfdr_sim_test_" + name);
+    fs::path dir = fs::temp_directory_path() / ("gfdr_sim_test_" + name);
     fs::remove_all(dir);
     Engine engine = make_engine(scene);
     write_run_directory(dir.string(), scene, run_simulation(engine, 0, true));

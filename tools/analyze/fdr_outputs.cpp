@@ -89,8 +89,8 @@ void add_fdr_outputs(AnalysisOutput& out, const Reduction& r) {
     out.files.emplace_back("fdr.tsv", fdr_table(r, *r.fdr));
     out.summary["fdr"] = fdr_summary(r, *r.fdr);
     if (r.step && r.step->both_signs && !r.fdr->predictions)
-        out.warnings.push_back("stationary runs shorter than the stretched step records: no "
-                               "window-matched FDR, no T_FDR / T_eff");
+        out.warnings.emplace_back("stationary runs shorter than the stretched step records: no "
+                                  "window-matched FDR, no T_FDR / T_eff");
 }
 
 } // namespace gfdr::analyze

@@ -124,7 +124,7 @@ AnalysisOutput analyze_runs(const RunSet& set, const AnalyzeOptions& options) {
     out.summary["band"] = {r.band_low, r.band_high};
     add_response_outputs(out, r);
     add_fdr_outputs(out, r);
-    if (!set.has_steps()) out.warnings.push_back("no gravity-step runs: no response, no FDR");
+    if (!set.has_steps()) out.warnings.emplace_back("no gravity-step runs: no response, no FDR");
     out.summary["warnings"] = out.warnings;
     out.summary["analyze"] = options_json(r, options);
     out.files.emplace_back("summary.json", out.summary.dump(2) + "\n");

@@ -130,7 +130,7 @@ StepReduction step_protocol(const RunSet& set, const Reduction& r, const Analyze
     // As reduce_response rounds the window to whole samples.
     s.integration_time = o.integration_time.value_or(0.0);
     s.integration_samples =
-        o.integration_time ? static_cast<std::size_t>(*o.integration_time / dt + 0.5)
+        o.integration_time ? static_cast<std::size_t>(std::lround(*o.integration_time / dt))
                            : static_cast<std::size_t>(std::floor(
                                  o.integration_fraction * static_cast<double>(s.post_samples)));
     if (!o.integration_time) s.integration_time = static_cast<double>(s.integration_samples) * dt;

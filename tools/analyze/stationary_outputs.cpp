@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <tuple>
+#include <utility>
 
 namespace gfdr::analyze {
 namespace {
@@ -41,15 +43,32 @@ std::string profile_unit(const std::string& name) {
     return "";
 }
 
+// Column c of bin i over the runs that reach the bin, as (mean, standard error); a run that
+// ends below the bin counts as 0 in the columns that vanish there.
+std::pair<double, double> bin_mean_and_error(const std::vector<const RunDirectory*>& runs,
+                                             std::size_t c, std::size_t i,
+                                             bool zero_beyond_last_bin) {
+    std::vector<double> values;
+    for (const RunDirectory* r : runs) {
+        if (i < r->profile.rows()) {
+            if (std::isfinite(r->profile.columns[c][i])) values.push_back(r->profile.columns[c][i]);
+        } else if (zero_beyond_last_bin) {
+            values.push_back(0.0);
+        }
+    }
+    if (values.size() >= 2) {
+        const analysis::MeanAndError m = analysis::mean_and_standard_error(values);
+        return {m.mean, m.error};
+    }
+    return {values.size() == 1 ? values.front() : kNaN, kNaN};
+}
+
 std::string profile_table(const std::vector<const RunDirectory*>& runs, const std::string& source) {
     const RunDirectory* longest = runs.front();
     for (const RunDirectory* r : runs)
         if (r->profile.rows() > longest->profile.rows()) longest = r;
     check_profile_bins(runs, *longest);
     const analysis::TsvTable& grid = longest->profile;
-    const auto zero_beyond_last_bin = [](const std::string& name) {
-        return name == "number_density" || name == "area_fraction" || name == "count";
-    };
     const std::size_t rows = grid.rows();
     std::vector<TableColumn> columns{{"z[sigma]", grid.column("z")}};
     std::vector<double> runs_with_bin(rows, 0.0);
@@ -59,25 +78,11 @@ std::string profile_table(const std::vector<const RunDirectory*>& runs, const st
     for (std::size_t c = 0; c < grid.header.size(); ++c) {
         const std::string& name = grid.header[c];
         if (name == "z") continue;
-        std::vector<double> mean(rows, kNaN), error(rows, kNaN);
-        for (std::size_t i = 0; i < rows; ++i) {
-            std::vector<double> values;
-            for (const RunDirectory* r : runs) {
-                if (i < r->profile.rows()) {
-                    if (std::isfinite(r->profile.columns[c][i]))
-                        values.push_back(r->profile.columns[c][i]);
-                } else if (zero_beyond_last_bin(name)) {
-                    values.push_back(0.0);
-                }
-            }
-            if (values.size() >= 2) {
-                const analysis::MeanAndError m = analysis::mean_and_standard_error(values);
-                mean[i] = m.mean;
-                error[i] = m.error;
-            } else if (values.size() == 1) {
-                mean[i] = values.front();
-            }
-        }
+        const bool zero_beyond_last_bin =
+            name == "number_density" || name == "area_fraction" || name == "count";
+        std::vector<double> mean(rows), error(rows);
+        for (std::size_t i = 0; i < rows; ++i)
+            std::tie(mean[i], error[i]) = bin_mean_and_error(runs, c, i, zero_beyond_last_bin);
         columns.push_back({name + profile_unit(name), std::move(mean)});
         columns.push_back({name + "_err" + profile_unit(name), std::move(error)});
     }
@@ -247,7 +252,7 @@ void add_velocity_distribution(AnalysisOutput& out, const Reduction& r) {
 void add_stationary_outputs(AnalysisOutput& out, const analysis::RunSet& set, const Reduction& r) {
     if (!r.stationary) {
         out.files.emplace_back("profile.tsv", profile_table(set.steps(), "gravity-step"));
-        out.warnings.push_back("no stationary runs: no spectrum, T_eff, P(C) or FDR");
+        out.warnings.emplace_back("no stationary runs: no spectrum, T_eff, P(C) or FDR");
         return;
     }
     const verify::StationaryMeasurement& m = *r.stationary;

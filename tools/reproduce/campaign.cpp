@@ -89,7 +89,7 @@ verify::Realization record_rung(Engine& engine, double duration, double interval
     rung.counts_start = engine.counts();
     rung.record_start = engine.time();
     ProfileAccumulator profile(profile_bin_width, width);
-    const auto steps = static_cast<long>(duration / interval + 0.5);
+    const auto steps = std::lround(duration / interval);
     for (long k = 1; k <= steps; ++k) {
         engine.advance_to(rung.record_start + static_cast<double>(k) * interval);
         rung.samples.push_back(engine.sample());
@@ -545,6 +545,26 @@ struct ScenePending {
     int skipped = 0; // tasks of the requested figures found done, or not needed (kept)
 };
 
+// Whether a realization file holds a whole realization; a damaged file is run again.
+bool realization_present(const std::string& path) {
+    try {
+        return read_realization(path).has_value();
+    } catch (const ConfigError&) {
+        return false;
+    }
+}
+
+// The realizations of p.runs still to run go into p.realizations; those present count as skipped.
+void add_missing_realizations(const std::string& out, const std::string& scene, ScenePending& p) {
+    for (const auto& [kind, count] : realization_counts(*p.runs))
+        for (int i = 0; i < count; ++i) {
+            if (realization_present(realization_path(out, scene, kind, i)))
+                ++p.skipped;
+            else
+                p.realizations.emplace_back(kind, i);
+        }
+}
+
 // The result points into `needs` and `beside_fig11`.
 std::vector<ScenePending> pending_work(const CampaignOptions& options,
                                        const std::vector<SceneNeeds>& needs,
@@ -564,20 +584,7 @@ std::vector<ScenePending> pending_work(const CampaignOptions& options,
         }
         if (p.runs) {
             p.master = !master_complete(options.out, all.name, groups);
-            for (const auto& [kind, count] : realization_counts(*p.runs))
-                for (int i = 0; i < count; ++i) {
-                    bool present = false;
-                    try {
-                        present = read_realization(realization_path(options.out, all.name, kind, i))
-                                      .has_value();
-                    } catch (const ConfigError&) {
-                        present = false; // a damaged file is run again
-                    }
-                    if (present)
-                        ++p.skipped;
-                    else
-                        p.realizations.emplace_back(kind, i);
-                }
+            add_missing_realizations(options.out, all.name, p);
         }
         if (!p.master) ++p.skipped;
         pending.push_back(std::move(p));
@@ -673,8 +680,9 @@ std::string campaign_status(const CampaignOptions& options, double events_per_se
         }
         for (const auto& [kind, count] : realization_counts(*p.runs)) {
             if (count == 0) continue;
+            const auto this_kind = kind; // a lambda may not capture a structured binding (C++17)
             const auto missing = std::count_if(p.realizations.begin(), p.realizations.end(),
-                                               [&](const auto& r) { return r.first == kind; });
+                                               [&](const auto& r) { return r.first == this_kind; });
             text << ", " << to_string(kind) << " " << count - missing << "/" << count;
         }
         const double scene_events = events_left_in(options.out, sizes, p);
@@ -815,12 +823,14 @@ CampaignTotals run_campaign(const CampaignOptions& options) {
         if (p.runs && (p.master || !p.realizations.empty())) scenes.push_back(std::move(p));
     }
     std::vector<SceneWork> work_left;
+    work_left.reserve(scenes.size());
     for (const ScenePending& p : scenes)
         work_left.push_back(
             {p.master, p.realizations.size(), events_left_in(options.out, sizes, p)});
     std::vector<std::vector<Task>> stages;
     for (const auto& planned :
-         plan_stages(work_left, static_cast<std::size_t>(options.threads * options.ranks))) {
+         plan_stages(work_left, static_cast<std::size_t>(options.threads) *
+                                    static_cast<std::size_t>(options.ranks))) {
         std::vector<Task> stage;
         for (const StageTask& t : planned) {
             const ScenePending& p = scenes[t.scene];

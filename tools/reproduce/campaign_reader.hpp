@@ -101,7 +101,7 @@ class CampaignReader {
     }
     // The scene's realizations of `kind`, read when a figure first asks for them; throws
     // NotComputedYet if one is missing (an interim report then leaves out what needed them).
-    const std::vector<Realization>& runs(SceneData& d, RealizationKind kind) {
+    const std::vector<Realization>& runs(SceneData& d, RealizationKind kind) const {
         auto found = d.runs.find(kind);
         if (found != d.runs.end()) return found->second;
         int count = 0;

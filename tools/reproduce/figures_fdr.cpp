@@ -288,8 +288,9 @@ void fdr_diagnostics(CampaignReader& campaign, SceneData& d, FigureOutput& f, js
 // marked below or above 1.
 Claim ratio_claim(CampaignReader& campaign, const SceneData& d, const FdrPanel& p) {
     const double time_scale = d.c / d.scene.gravity;
-    const verify::RatioDepartures r = verify::ratio_departures(
-        p.ratio, 0.5 / time_scale, 8.0 / time_scale, p.stride, agree_p, campaign.groups() - 1);
+    const verify::RatioDepartures r =
+        verify::ratio_departures(p.ratio, 0.5 / time_scale, 8.0 / time_scale, p.stride, agree_p,
+                                 static_cast<int>(campaign.groups()) - 1);
     std::string where;
     for (const std::size_t j : r.departed) {
         char text[48];

@@ -116,6 +116,7 @@ FigureOutput figure2(CampaignReader& campaign) {
         f.claims.push_back(z_claim(2, "K_bar = a Lambda^b (" + range + "): exponent b", -1.48, b,
                                    b_error, paper_power_law_digits));
         std::vector<double> y;
+        y.reserve(fit_x.size());
         for (double l : fit_x) y.push_back(a * std::pow(l, b));
         return y;
     };
@@ -144,6 +145,7 @@ FigureOutput figure2(CampaignReader& campaign) {
     f.claims.push_back({2, "K_bar on the paper's line 1.04 Lambda^-1.48 (1.98 <= Lambda < 6.25)",
                         "on the line", worst_deviation, 0.0, std::fabs(worst_z) < agree_z, worst});
     std::vector<double> paper_y;
+    paper_y.reserve(fit_x.size());
     for (double l : fit_x) paper_y.push_back(1.04 * std::pow(l, -1.48));
     const auto lowest =
         static_cast<std::size_t>(std::min_element(kc.begin(), kc.end()) - kc.begin());

@@ -149,6 +149,7 @@ std::vector<SceneNeeds> campaign_needs(CampaignScale scale, const std::vector<in
         at_least(need(1.0, 1e-2).steps, s.step_realizations);
     }
     std::vector<SceneNeeds> list;
+    list.reserve(needs.size());
     for (auto& [name, n] : needs) list.push_back(n);
     return list;
 }

@@ -309,6 +309,29 @@ nlohmann::json claims_json(const std::vector<Claim>& claims) {
     return list;
 }
 
+// figN.json of each reduced figure (with its provenance and claims) and the files it keeps;
+// an earlier figure from before figN.json held its claims gets them, provenance unchanged (a
+// later reduction of other figures rewrites claims.json without them).
+void write_figure_files(const std::string& out, const std::vector<FigureOutput>& outputs,
+                        const std::vector<FigureOutput>& earlier, const std::string& provenance) {
+    for (const FigureOutput& f : outputs) {
+        nlohmann::json data = f.data;
+        data["provenance"] = nlohmann::json::parse(provenance);
+        data["claims"] = claims_json(f.claims); // so that it can be kept alone (--keep-earlier)
+        write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
+                              data.dump(1) + "\n");
+        for (const auto& [path, result] : f.kept_files)
+            write_file_atomically(path, result.dump(1) + "\n");
+    }
+    for (const FigureOutput& f : earlier)
+        if (!f.data.contains("claims")) {
+            nlohmann::json data = f.data;
+            data["claims"] = claims_json(f.claims);
+            write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
+                                  data.dump(1) + "\n");
+        }
+}
+
 // The figures, claims, report and plots of what the folder holds; after a run that computed
 // something (`totals`) also its timings. `keep_earlier`: requested figures that cannot be
 // reduced keep what an earlier reduction of the folder wrote (REPORT.md says so).
@@ -329,25 +352,7 @@ int write_outputs(const CampaignOptions& options, const CampaignTotals* totals,
     if (error)
         throw ConfigError(out + "/figures: cannot create the output folder (" + error.message() +
                           ")");
-    const std::string provenance = provenance_json(options);
-    for (const FigureOutput& f : outputs) {
-        nlohmann::json data = f.data;
-        data["provenance"] = nlohmann::json::parse(provenance);
-        data["claims"] = claims_json(f.claims); // so that it can be kept alone (--keep-earlier)
-        write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
-                              data.dump(1) + "\n");
-        for (const auto& [path, result] : f.kept_files)
-            write_file_atomically(path, result.dump(1) + "\n");
-    }
-    // Earlier figures from before figN.json held its claims get them now, provenance unchanged:
-    // a later reduction of other figures rewrites claims.json without them.
-    for (const FigureOutput& f : earlier)
-        if (!f.data.contains("claims")) {
-            nlohmann::json data = f.data;
-            data["claims"] = claims_json(f.claims);
-            write_file_atomically(out + "/figures/fig" + std::to_string(f.figure) + ".json",
-                                  data.dump(1) + "\n");
-        }
+    write_figure_files(out, outputs, earlier, provenance_json(options));
     std::vector<FigureOutput> all = outputs;
     all.insert(all.end(), earlier.begin(), earlier.end());
     std::stable_sort(all.begin(), all.end(), [](const FigureOutput& a, const FigureOutput& b) {
@@ -465,6 +470,23 @@ void print_campaign_cost(const CampaignOptions& options, const std::string& scal
                  cpu_seconds / 3600 / (options.threads * ranks), options.threads, ranks);
 }
 
+// --status: what the campaign in options.out holds and what is left, on rank 0.
+int print_status(const CampaignOptions& options, const std::string& stamp_path, bool keep_earlier) {
+    if (options.report_only || keep_earlier)
+        throw ConfigError("--status: not with --report-only or --keep-earlier");
+    if (!std::filesystem::exists(stamp_path))
+        throw ConfigError("--status: " + stamp_path + " is missing (no campaign in " + options.out +
+                          ")");
+    if (options.rank != 0) return 0;
+    const double rate = events_per_thread_second(options.scale) * options.threads * options.ranks;
+    std::printf("%s", campaign_status(options, rate,
+                                      "the planning rate per thread x " +
+                                          std::to_string(options.threads) + " threads x " +
+                                          std::to_string(options.ranks) + " ranks")
+                          .c_str());
+    return 0;
+}
+
 int run(int argc, char** argv, int rank, int ranks, const std::function<void()>& barrier,
         const std::function<double(double)>& sum_over_ranks) {
     CommandLine c;
@@ -489,21 +511,7 @@ int run(int argc, char** argv, int rank, int ranks, const std::function<void()>&
     if (!status)
         if (const auto refusal = dirty_tree_refusal(options.scale, version_string(), allow_dirty))
             throw ConfigError(*refusal);
-    if (status) {
-        if (options.report_only || keep_earlier)
-            throw ConfigError("--status: not with --report-only or --keep-earlier");
-        if (!std::filesystem::exists(stamp_path))
-            throw ConfigError("--status: " + stamp_path + " is missing (no campaign in " + out +
-                              ")");
-        if (rank != 0) return 0;
-        const double rate = events_per_thread_second(options.scale) * options.threads * ranks;
-        std::printf("%s", campaign_status(options, rate,
-                                          "the planning rate per thread x " +
-                                              std::to_string(options.threads) + " threads x " +
-                                              std::to_string(ranks) + " ranks")
-                              .c_str());
-        return 0;
-    }
+    if (status) return print_status(options, stamp_path, keep_earlier);
     if (options.report_only) {
         if (!std::filesystem::exists(stamp_path))
             throw ConfigError("--report-only: " + stamp_path + " is missing (no campaign in " +

@@ -12,6 +12,7 @@ namespace {
 // Bin averages of exp(-lambda z) on bins of width h from z = 0.
 std::vector<double> exponential_bins(double lambda, double h, int bins) {
     std::vector<double> out;
+    out.reserve(bins);
     for (int b = 0; b < bins; ++b)
         out.push_back((std::exp(-lambda * b * h) - std::exp(-lambda * (b + 1) * h)) / (lambda * h));
     return out;

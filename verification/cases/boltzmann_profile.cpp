@@ -57,6 +57,7 @@ std::vector<double> bin_edges(std::size_t bins, double width) {
 // Bin b's mean density over realizations, with its error.
 MeanAndError bin_mean(const std::vector<std::vector<double>>& rows, std::size_t b) {
     std::vector<double> column;
+    column.reserve(rows.size());
     for (const auto& row : rows) column.push_back(row[b]);
     return mean_error(column);
 }
@@ -246,7 +247,7 @@ void add_notes(CaseResult& result, const DiluteRate& rate) {
                            std::to_string(rate.expected) +
                            " / sigma (ideal gas: " + std::to_string(dilute_gravity) +
                            "); systematic " + std::to_string(rate.systematic) + " / sigma");
-    result.notes.push_back(
+    result.notes.emplace_back(
         "dense column: bins below 4 sigma (wall layering) and above the 2% density level excluded; "
         "Henderson EOS accurate to a few 0.1% at phi < 0.35 (its effect on the profile is below "
         "the statistical error)");

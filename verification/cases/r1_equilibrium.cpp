@@ -139,7 +139,8 @@ Measured measure(const Design& d, const Records& records, double c_over_g) {
     m.grid = response_grid(m.stationary.spectrum, c_over_g, 12.0);
     m.omega_low = m.grid.omega(0);
     m.omega_high = 12.0 / c_over_g;
-    m.window = static_cast<double>(static_cast<std::size_t>(12.0 * c_over_g / dt + 0.5)) * dt;
+    m.window =
+        static_cast<double>(static_cast<std::size_t>(std::lround(12.0 * c_over_g / dt))) * dt;
     m.stride = fdr_band_stride(m.grid, m.stationary.spectrum, m.window);
     m.response = reduce_response(scene, d.relative_step, records.plus, records.minus, m.window,
                                  m.grid, m.stationary.height_groups, d.groups);
@@ -402,7 +403,7 @@ std::vector<std::string> notes(const Measured& m, const FdrTemperatureFit& t, co
                   "first-order term, cancelled by the average; dg/g = %.2f times it bounds the "
                   "remainder (per bin in the band's errors)",
                   nonlinear, scale, d.relative_step);
-    out.push_back(note);
+    out.emplace_back(note);
     const double t_eff = m.stationary.temperature.mean;
     const auto band_teff =
         analysis::fdr_band_statistic(m.matched(t_eff, true), m.omega_low, m.omega_high, m.stride);
@@ -410,7 +411,7 @@ std::vector<std::string> notes(const Measured& m, const FdrTemperatureFit& t, co
                   "with the measured T_eff instead of T0: T_FDR / T_eff = %.4f, band chi2 = %.1f "
                   "over %zu bins, p = %.3g",
                   t.fit.ratio / t_eff, band_teff.chi_square, band_teff.points, band_teff.p_value);
-    out.push_back(note);
+    out.emplace_back(note);
     out.push_back("spectrum: Hann window, segments of " + std::to_string(d.segment) +
                   " samples; band omega_hat in [" + std::to_string(m.omega_low * c_over_g) +
                   ", 12], stride " + std::to_string(m.stride) + " bins; " +

@@ -186,7 +186,7 @@ void response_linearity(const CaseOptions& options, CaseResult& result) {
                       step, realizations, f.plus.value, f.plus.error, f.minus.value, f.minus.error,
                       f.mean.value, f.mean.error, f.half.value, f.half.error,
                       f.mean.prediction_bias);
-        result.notes.push_back(note);
+        result.notes.emplace_back(note);
         if (step == 0.1) {
             result.checks.push_back(
                 {"response at dg/g = +-0.1, mean of both signs: kappa = 1", f.mean.value,

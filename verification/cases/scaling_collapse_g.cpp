@@ -470,12 +470,12 @@ void add_height_checks(CaseResult& result, const HeightComparison& heights, int 
 }
 
 void add_notes(CaseResult& result) {
-    result.notes.push_back(
+    result.notes.emplace_back(
         "S_hat's amplitude, each outer g against g = 0.01, pooled over its omega_hat bins in "
         "[0.4, 8] (sum a/(a+b) / sum b/(a+b)); its error from a delete-one-realization jackknife "
         "of each g, which carries the correlations of a realization's bins (one record, one K "
         "and K_COMz normalising them); the bin-by-bin comparison tests the shape");
-    result.notes.push_back(
+    result.notes.emplace_back(
         "r = 1, N_z = 2 (N = 200, L = 100); sample interval (c/g)/28 for every g, Hann segments "
         "of 1024 samples per realization; chi from dg/g = +-0.2 steps (200 per sign and g); the "
         "const's finite-density correction, ~N_z pi/4 sigma "

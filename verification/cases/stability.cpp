@@ -102,7 +102,7 @@ CaseResult stability(const CaseOptions& options) {
     result.checks.push_back({"POWER TC: the same difference against 15% of K", difference, error,
                              0.15 * kinetic[0].mean, systematic, threshold, true,
                              "the comparison resolves a 15% dependence on t_c"});
-    result.notes.push_back(
+    result.notes.emplace_back(
         "measured once at quick scale (seed 1): t_c = 1e-4 raises K by 7.1e-4 +- 1.0e-4 (4.4%, 7 "
         "sigma) against t_c = 1e-5; the decade below the default changes K by about 1.3%");
     response_linearity(options, result);

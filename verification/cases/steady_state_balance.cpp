@@ -89,6 +89,7 @@ ContactMeasurement measure_contact(const std::vector<Realization>& runs) {
     std::tie(m.density, m.density_bias) = contact_value(near_wall(runs, true));
     std::tie(m.stress, m.stress_bias) = contact_value(near_wall(runs, false));
     std::vector<double> rates;
+    rates.reserve(runs.size());
     for (const Realization& r : runs)
         rates.push_back(
             double(r.counts_end.bottom_wall_collisions - r.counts_start.bottom_wall_collisions) /
@@ -251,10 +252,10 @@ CaseResult steady_state_balance(const CaseOptions& options) {
         result.notes.push_back(bookkeeping_note(runs, label, claims.weight));
     }
     result.tables.push_back(contact);
-    result.notes.push_back(
+    result.notes.emplace_back(
         "stationarity: realizations branch from a state equilibrated for 3000 time units and "
         "decorrelate for 500 (tau_therm ~ N_z c/g ~ 70 here)");
-    result.notes.push_back(
+    result.notes.emplace_back(
         "r = 0.99 claims (a) only: the wall's momentum against the disks' sampled positions and "
         "velocities, the contact height included; it does not see the wall temperature or the "
         "restitution (no closed form ties them to the profile away from equilibrium). Its power "

@@ -78,6 +78,7 @@ class AnalyzeCli : public ::testing::Test {
         for (const std::string& a : args) command += " '" + a + "'";
         const fs::path out = root_ / "stdout.txt", err = root_ / "stderr.txt";
         command += " >" + out.string() + " 2>" + err.string();
+        // NOLINTNEXTLINE(concurrency-mt-unsafe): the test runs the program from its only thread
         const int status = std::system(command.c_str());
         CommandResult r;
         r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -96,7 +97,7 @@ class AnalyzeCli : public ::testing::Test {
 
     // Copies a run directory so that it can be damaged without touching the others.
     static fs::path copy_run(const std::string& from, const std::string& name) {
-        const fs::path to = root_ / "damaged" / name;
+        fs::path to = root_ / "damaged" / name;
         fs::remove_all(to);
         fs::create_directories(to.parent_path());
         fs::copy(from, to, fs::copy_options::recursive);
@@ -107,9 +108,9 @@ class AnalyzeCli : public ::testing::Test {
     static void expect_input_error(std::vector<std::string> args, const std::string& must_mention) {
         const fs::path out = root_ / "should_not_exist";
         fs::remove_all(out);
-        args.push_back("--out");
+        args.emplace_back("--out");
         args.push_back(out.string());
-        args.push_back("--no-plots");
+        args.emplace_back("--no-plots");
         const CommandResult r = run(args);
         EXPECT_EQ(r.exit_code, 2) << r.err;
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -279,6 +280,7 @@ TEST_F(AnalyzeCli, WritesPlotsOrSaysWhyNot) {
     const CommandResult r = run(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const bool have_matplotlib =
+        // NOLINTNEXTLINE(concurrency-mt-unsafe): the test's only thread
         std::system("/usr/bin/python3 -c 'import matplotlib, numpy' >/dev/null 2>&1") == 0;
     if (have_matplotlib) {
         for (const char* f : {"fdr.png", "spectrum.png", "spectrum_scaled.png", "response.png",

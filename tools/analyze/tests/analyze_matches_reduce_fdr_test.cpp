@@ -143,13 +143,14 @@ class AnalyzeMatchesReduceFdr : public ::testing::Test {
 
     // analyze on the run directories, with the reduction's segments, groups and window.
     static fs::path run_analyze() {
-        const fs::path out = root_ / "out";
+        fs::path out = root_ / "out";
         std::string command = ANALYZE_EXECUTABLE;
         for (const std::string& d : directories_) command += " '" + d + "'";
         command += " --out '" + out.string() +
                    "' --no-plots --quiet --segments 2 --groups 16 --integration-time 170";
         command += " >'" + (root_ / "stdout.txt").string() + "' 2>'" +
                    (root_ / "stderr.txt").string() + "'";
+        // NOLINTNEXTLINE(concurrency-mt-unsafe): the test runs the program from its only thread
         const int status = std::system(command.c_str());
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
             << read_text(root_ / "stderr.txt");
@@ -194,6 +195,7 @@ std::vector<double> as_doubles(const std::vector<int>& v) {
 
 TEST_F(AnalyzeMatchesReduceFdr, RunDirectoriesGiveBackTheRealizations) {
     std::vector<analysis::RunDirectory> runs;
+    runs.reserve(directories_.size());
     for (const std::string& d : directories_) runs.push_back(analysis::read_run_directory(d));
     const analysis::RunRealizations series =
         analysis::to_realizations(analysis::group_runs(std::move(runs)));

@@ -335,7 +335,7 @@ LangevinFit fit_scaled_response_correlated(std::span<const double> omega_hat,
 
     double omega0_guess = 1.0, mu_guess = 1.0;
     response_guess(problem.data, k, omega0_guess, mu_guess);
-    return run_fit(std::move(problem), omega0_guess, mu_guess);
+    return run_fit(problem, omega0_guess, mu_guess);
 }
 
 } // namespace gfdr::analysis

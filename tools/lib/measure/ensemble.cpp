@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -39,7 +40,7 @@ Realization run_realization(const EnsemblePlan& plan, const EngineState& start, 
     r.gravity_impulse_start = engine.gravity_impulse();
     r.record_start = engine.time();
     ProfileAccumulator profile(scene.profile_bin_width, scene.width);
-    const auto steps = static_cast<long>(plan.record / scene.sample_interval + 0.5);
+    const auto steps = std::lround(plan.record / scene.sample_interval);
     if (plan.record_samples) r.samples.reserve(static_cast<std::size_t>(steps) + 1);
     const auto bins = static_cast<std::size_t>(plan.velocity_bins);
     r.vx_histogram.assign(bins, 0.0);

@@ -94,6 +94,7 @@ std::vector<std::vector<double>> group_means(const std::vector<std::vector<doubl
 
 std::vector<double> group_means(const std::vector<double>& values, std::size_t groups) {
     std::vector<std::vector<double>> as_series;
+    as_series.reserve(values.size());
     for (double v : values) as_series.push_back({v});
     std::vector<double> means;
     for (const auto& m : group_means(as_series, groups)) means.push_back(m[0]);
@@ -157,6 +158,84 @@ Scene stepped_scene(const Scene& scene, double relative_step, double sign) {
     return stepped;
 }
 
+namespace {
+
+// Z_bar (summed as mean_error does), and Z_bar without group `excluded` (a replicate's; all
+// groups when `excluded` is out of range).
+double mean_without(const std::vector<double>& heights, std::size_t excluded) {
+    const std::size_t size = heights.size();
+    const auto count = static_cast<double>(size - (excluded < size ? 1 : 0));
+    double mean = 0.0;
+    for (std::size_t g = 0; g < size; ++g)
+        if (g != excluded) mean += heights[g] / count;
+    return mean;
+}
+
+// What the reduction of either sign's records shares.
+struct ResponseReduction {
+    const Scene& scene;
+    double relative_step;
+    const analysis::FrequencyGrid& grid;
+    const std::vector<double>& stationary_heights;
+    std::size_t groups;
+    bool scaling;
+    bool replicated; // leave-one-group-out replicates are made
+    std::size_t integration_samples;
+};
+
+// One sign's reduction into m: its relaxation, its chi, and its replicates.
+void reduce_sign(const ResponseReduction& c, double sign, const std::vector<Realization>& runs,
+                 ResponseMeasurement& m) {
+    std::vector<std::vector<double>> heights;
+    std::vector<double> velocity0;
+    for (const Realization& r : runs) {
+        std::vector<double> z;
+        for (const SystemSample& s : r.samples) z.push_back(s.Z);
+        heights.push_back(std::move(z));
+        velocity0.push_back(r.samples[0].Vz);
+        m.events += static_cast<double>(r.counts_end.events);
+    }
+    const std::size_t groups = c.groups;
+    // Control variates and the taper act on each realization (both are linear in its record
+    // given the fitted coefficients), the estimators on the group means.
+    const auto uncorrected = c.replicated ? heights : std::vector<std::vector<double>>{};
+    remove_initial_fluctuation(heights, velocity0,
+                               mean_without(c.stationary_heights, c.stationary_heights.size()),
+                               groups, groups);
+    analysis::StepResponseOptions response_options;
+    response_options.sample_interval = c.scene.sample_interval;
+    response_options.total_mass = c.scene.particles;
+    response_options.delta_g = sign * c.relative_step * c.scene.gravity;
+    response_options.integration_samples = c.integration_samples;
+    (sign > 0 ? m.relaxation_plus : m.relaxation_minus) =
+        analysis::mean_relaxation(group_means(heights, groups), response_options);
+    taper_window(heights, c.integration_samples);
+    auto estimate = [&](const std::vector<std::vector<double>>& records) {
+        return c.scaling ? analysis::linear_response_by_scaling(records, c.grid, response_options,
+                                                                c.scene.gravity)
+                         : analysis::step_response_spectrum(records, c.grid, response_options);
+    };
+    (sign > 0 ? m.plus : m.minus) = estimate(group_means(heights, groups));
+    if (!c.replicated) return;
+    // Each replicate is the whole reduction without group g: the control variates refitted and
+    // Z_bar taken without it too (a shared Z_bar would be a common error no replicate varies,
+    // shaped like the relaxation and so like chi'' itself).
+    for (std::size_t g = 0; g < groups; ++g) {
+        auto corrected = uncorrected;
+        remove_initial_fluctuation(corrected, velocity0, mean_without(c.stationary_heights, g),
+                                   groups, g);
+        taper_window(corrected, c.integration_samples);
+        auto others = group_means(corrected, groups);
+        others.erase(others.begin() + static_cast<std::ptrdiff_t>(g));
+        const auto imag = estimate(others).imag_part;
+        if (m.imag_replicates.size() < groups) m.imag_replicates.emplace_back(imag.size());
+        for (std::size_t k = 0; k < imag.size(); ++k) m.imag_replicates[g][k] += 0.5 * imag[k];
+        (sign > 0 ? m.plus_imag_replicates : m.minus_imag_replicates).push_back(imag);
+    }
+}
+
+} // namespace
+
 ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
                                     const std::vector<Realization>& plus,
                                     const std::vector<Realization>& minus, double integration_time,
@@ -172,65 +251,17 @@ ResponseMeasurement reduce_response(const Scene& scene, double relative_step,
         throw std::invalid_argument("reduce_response: " + std::to_string(groups) +
                                     " groups need as many stationary heights, not " +
                                     std::to_string(stationary_heights.size()));
-    // Z_bar (summed as mean_error does), and Z_bar without group `excluded` (a replicate's).
-    auto stationary_height = [&](std::size_t excluded) {
-        const std::size_t size = stationary_heights.size();
-        const auto count = static_cast<double>(size - (excluded < size ? 1 : 0));
-        double mean = 0.0;
-        for (std::size_t g = 0; g < size; ++g)
-            if (g != excluded) mean += stationary_heights[g] / count;
-        return mean;
-    };
-    const auto integration_samples =
-        static_cast<std::size_t>(integration_time / scene.sample_interval + 0.5);
-    for (const double sign : {+1.0, -1.0}) {
-        const std::vector<Realization>& runs = sign > 0 ? plus : minus;
-        std::vector<std::vector<double>> heights;
-        std::vector<double> velocity0;
-        for (const Realization& r : runs) {
-            std::vector<double> z;
-            for (const SystemSample& s : r.samples) z.push_back(s.Z);
-            heights.push_back(std::move(z));
-            velocity0.push_back(r.samples[0].Vz);
-            m.events += static_cast<double>(r.counts_end.events);
-        }
-        // Control variates and the taper act on each realization (both are linear in its
-        // record given the fitted coefficients), the estimators on the group means.
-        const auto uncorrected = replicated ? heights : std::vector<std::vector<double>>{};
-        remove_initial_fluctuation(heights, velocity0, stationary_height(stationary_heights.size()),
-                                   groups, groups);
-        analysis::StepResponseOptions response_options;
-        response_options.sample_interval = scene.sample_interval;
-        response_options.total_mass = scene.particles;
-        response_options.delta_g = sign * relative_step * scene.gravity;
-        response_options.integration_samples = integration_samples;
-        (sign > 0 ? m.relaxation_plus : m.relaxation_minus) =
-            analysis::mean_relaxation(group_means(heights, groups), response_options);
-        taper_window(heights, integration_samples);
-        const auto means = group_means(heights, groups);
-        auto estimate = [&](const std::vector<std::vector<double>>& records) {
-            return scaling ? analysis::linear_response_by_scaling(records, grid, response_options,
-                                                                  scene.gravity)
-                           : analysis::step_response_spectrum(records, grid, response_options);
-        };
-        (sign > 0 ? m.plus : m.minus) = estimate(means);
-        // Each replicate is the whole reduction without group g: the control variates refitted
-        // and Z_bar taken without it too (a shared Z_bar would be a common error no replicate
-        // varies, shaped like the relaxation and so like chi'' itself).
-        if (replicated)
-            for (std::size_t g = 0; g < groups; ++g) {
-                auto corrected = uncorrected;
-                remove_initial_fluctuation(corrected, velocity0, stationary_height(g), groups, g);
-                taper_window(corrected, integration_samples);
-                auto others = group_means(corrected, groups);
-                others.erase(others.begin() + static_cast<std::ptrdiff_t>(g));
-                const auto imag = estimate(others).imag_part;
-                if (m.imag_replicates.size() < groups) m.imag_replicates.emplace_back(imag.size());
-                for (std::size_t k = 0; k < imag.size(); ++k)
-                    m.imag_replicates[g][k] += 0.5 * imag[k];
-                (sign > 0 ? m.plus_imag_replicates : m.minus_imag_replicates).push_back(imag);
-            }
-    }
+    const ResponseReduction reduction{
+        scene,
+        relative_step,
+        grid,
+        stationary_heights,
+        groups,
+        scaling,
+        replicated,
+        static_cast<std::size_t>(std::lround(integration_time / scene.sample_interval))};
+    reduce_sign(reduction, +1.0, plus, m);
+    reduce_sign(reduction, -1.0, minus, m);
     m.response = m.plus;
     for (std::size_t k = 0; k < grid.count; ++k) {
         m.response.real_part[k] = 0.5 * (m.plus.real_part[k] + m.minus.real_part[k]);

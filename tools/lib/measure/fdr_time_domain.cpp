@@ -138,12 +138,11 @@ TimeCurve fluctuation_in_time(const std::vector<std::vector<double>>& records,
     // groups' records as C is.
     auto curve = [&](std::size_t left_out) {
         std::vector<double> c(lags.count + 1, 0.0);
-        double t = 0.0, n = 0.0;
+        double t = 0.0;
         for (std::size_t g = 0; g < groups; ++g) {
             if (g == left_out) continue;
             for (std::size_t i = 0; i <= lags.count; ++i) c[i] += group_c[g][i];
             t += temperatures[g] * group_n[g];
-            n += group_n[g];
         }
         std::vector<double> out;
         for (std::size_t i = 1; i <= lags.count; ++i) out.push_back((c[0] - c[i]) / t);

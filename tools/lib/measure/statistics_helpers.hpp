@@ -57,7 +57,7 @@ inline std::vector<double> solve_linear(std::vector<double> a, std::vector<doubl
 // a polynomial profile of that degree is reproduced exactly (evaluating it at bin centres would
 // not be). The weights do not depend on h; z - z0 is scaled to [0, 1] for conditioning.
 inline std::vector<double> extrapolation_weights(int bins, int degree) {
-    const auto n = static_cast<std::size_t>(degree + 1), m = static_cast<std::size_t>(bins);
+    const auto n = static_cast<std::size_t>(degree) + 1, m = static_cast<std::size_t>(bins);
     std::vector<double> basis(m * n); // bin average of u^k, u = (z - z0) / (bins h)
     for (std::size_t b = 0; b < m; ++b)
         for (std::size_t k = 0; k < n; ++k) {

@@ -66,6 +66,7 @@ int run_script(const std::string& script, const std::vector<std::string>& args,
     std::string command = "/usr/bin/python3 " + quoted((folder() / script).string());
     for (const std::string& arg : args) command += " " + quoted(arg);
     if (discard_output) command += " >/dev/null 2>&1";
+    // NOLINTNEXTLINE(concurrency-mt-unsafe): programs run scripts after their worker threads end
     return std::system(command.c_str());
 }
 

@@ -23,6 +23,7 @@ std::string number(double value) {
 std::vector<double> column_or_nan(const TsvTable& table, std::string_view name) {
     for (std::size_t c = 0; c < table.header.size(); ++c)
         if (table.header[c] == name) return table.columns[c];
+    // NOLINTNEXTLINE(modernize-return-braced-init-list): braces would make a list of two values
     return std::vector<double>(table.rows(), kNaN);
 }
 

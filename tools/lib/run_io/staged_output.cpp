@@ -33,7 +33,10 @@ void StagedOutput::commit() {
     }
     const std::string suffix = ".tmp-" + std::to_string(::getpid());
     for (const auto& [name, content] : files_) {
-        const std::filesystem::path temporary = directory_ / ("." + name + suffix);
+        std::string hidden = ".";
+        hidden += name;
+        hidden += suffix;
+        const std::filesystem::path temporary = directory_ / hidden;
         temporaries_.push_back(temporary);
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         out << content;

@@ -37,6 +37,36 @@ std::string_view trim(std::string_view s) {
 
 } // namespace
 
+namespace {
+
+void read_header(TsvTable& table, const std::vector<std::string_view>& fields,
+                 std::span<const std::string_view> required_columns, const std::string& where) {
+    for (std::string_view f : fields) table.header.emplace_back(trim(f));
+    for (std::string_view required : required_columns)
+        if (std::find(table.header.begin(), table.header.end(), required) == table.header.end())
+            throw gfdr::ConfigError(where + "header lacks column '" + std::string(required) + "'");
+    table.columns.resize(table.header.size());
+}
+
+void read_row(TsvTable& table, const std::vector<std::string_view>& fields,
+              const std::string& where) {
+    if (fields.size() != table.header.size())
+        throw gfdr::ConfigError(where + "expected " + std::to_string(table.header.size()) +
+                                " tab-separated fields, found " + std::to_string(fields.size()));
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+        const std::string_view field = trim(fields[c]);
+        double value = 0.0;
+        const auto result = std::from_chars(field.data(), field.data() + field.size(), value);
+        if (result.ec != std::errc() || result.ptr != field.data() + field.size())
+            throw gfdr::ConfigError(where + "field " + std::to_string(c + 1) + " ('" +
+                                    std::string(field) + "') of column '" + table.header[c] +
+                                    "' is not a number");
+        table.columns[c].push_back(value);
+    }
+}
+
+} // namespace
+
 TsvTable read_tsv_table(const std::filesystem::path& path,
                         std::span<const std::string_view> required_columns) {
     std::ifstream in(path);
@@ -53,32 +83,12 @@ TsvTable read_tsv_table(const std::filesystem::path& path,
             if (!have_header) table.comments.emplace_back(trim(view.substr(1)));
             continue;
         }
-        const std::vector<std::string_view> fields = split_tabs(view);
         const std::string where = path.string() + ":" + std::to_string(line_number) + ": ";
-        if (!have_header) {
-            for (std::string_view f : fields) table.header.emplace_back(trim(f));
-            for (std::string_view required : required_columns)
-                if (std::find(table.header.begin(), table.header.end(), required) ==
-                    table.header.end())
-                    throw gfdr::ConfigError(where + "header lacks column '" +
-                                            std::string(required) + "'");
-            table.columns.resize(table.header.size());
+        if (have_header) {
+            read_row(table, split_tabs(view), where);
+        } else {
+            read_header(table, split_tabs(view), required_columns, where);
             have_header = true;
-            continue;
-        }
-        if (fields.size() != table.header.size())
-            throw gfdr::ConfigError(where + "expected " + std::to_string(table.header.size()) +
-                                    " tab-separated fields, found " +
-                                    std::to_string(fields.size()));
-        for (std::size_t c = 0; c < fields.size(); ++c) {
-            const std::string_view field = trim(fields[c]);
-            double value = 0.0;
-            const auto result = std::from_chars(field.data(), field.data() + field.size(), value);
-            if (result.ec != std::errc() || result.ptr != field.data() + field.size())
-                throw gfdr::ConfigError(where + "field " + std::to_string(c + 1) + " ('" +
-                                        std::string(field) + "') of column '" + table.header[c] +
-                                        "' is not a number");
-            table.columns[c].push_back(value);
         }
     }
     if (!have_header) throw gfdr::ConfigError(path.string() + ": no header line (empty table?)");

@@ -214,6 +214,19 @@ TEST(FdrScale, JackknifeOfBothSidesIsExactAndCarriesTheirCorrelation) {
                  std::invalid_argument);
 }
 
+// The mean over the groups of a side (group by bin) without group `left_out` (none when it is
+// out of range).
+std::vector<double> mean_without(const std::vector<std::vector<double>>& side, int left_out) {
+    const int groups = static_cast<int>(side.size());
+    const std::size_t bins = side.front().size();
+    std::vector<double> mean(bins, 0.0);
+    for (int g = 0; g < groups; ++g)
+        if (g != left_out)
+            for (std::size_t j = 0; j < bins; ++j)
+                mean[j] += side[g][j] / (groups - (left_out < groups ? 1 : 0));
+    return mean;
+}
+
 TEST(FdrScale, JackknifeMatchesTheSpreadWhenTheBinsAreAntiCorrelated) {
     // 300 bands of 12 bins from 32 groups each; each group's right side has noise
     // x_j = n_j - 0.3 (n_{j-1} + n_{j+1}) (neighbours correlated -0.51, as a tapered response
@@ -239,14 +252,6 @@ TEST(FdrScale, JackknifeMatchesTheSpreadWhenTheBinsAreAntiCorrelated) {
                 rhs[g].push_back(truth * (1.0 + 0.1 * (n[j + 1] - 0.3 * (n[j] + n[j + 2]))));
             }
         }
-        auto mean_without = [&](const std::vector<std::vector<double>>& side, int left_out) {
-            std::vector<double> mean(bins, 0.0);
-            for (int g = 0; g < groups; ++g)
-                if (g != left_out)
-                    for (int j = 0; j < bins; ++j)
-                        mean[j] += side[g][j] / (groups - (left_out < groups ? 1 : 0));
-            return mean;
-        };
         FdrComparison f;
         f.lhs = mean_without(lhs, groups);
         f.rhs = mean_without(rhs, groups);

@@ -31,6 +31,7 @@ TEST(Statistics, JackknifeOfTheMeanIsItsStandardError) {
     double sum = 0.0;
     for (const double x : v) sum += x;
     std::vector<double> delete_one;
+    delete_one.reserve(v.size());
     for (const double x : v) delete_one.push_back((sum - x) / (v.size() - 1.0));
     const double standard_error = mean_and_standard_error(v).error;
     EXPECT_TRUE(within(std::sqrt(jackknife_variance(delete_one)), standard_error, 1e-14,
@@ -143,6 +144,7 @@ TEST(Statistics, HotellingJackknifeOfOneValueIsTheTTest) {
     // dof: p = 2 P(t_{G-1} >= |t|).
     const std::vector<std::vector<double>> groups{{0.3}, {1.1}, {-0.2}, {0.9}, {0.5}, {1.4}};
     std::vector<double> values;
+    values.reserve(groups.size());
     for (const auto& g : groups) values.push_back(g[0]);
     const MeanAndError m = mean_and_standard_error(values);
     const JointTest test =

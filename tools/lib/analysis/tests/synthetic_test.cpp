@@ -115,6 +115,7 @@ TEST(Synthetic, StepResponseMeanMatchesTheClosedForm) {
     int rejected = 0;
     for (std::size_t k : {0, 10, 90, 170, 250, 400}) {
         std::vector<double> at_k;
+        at_k.reserve(heights.size());
         for (const auto& h : heights) at_k.push_back(h[k]);
         const MeanAndError m = mean_and_standard_error(at_k);
         const double t = k * dt;

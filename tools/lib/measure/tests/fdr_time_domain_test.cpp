@@ -105,6 +105,7 @@ TEST(TimeDomainPieces, CubicInterpolationAndLagGrid) {
     // Exact for a cubic anywhere, ends included; refuses to extrapolate.
     std::vector<double> y;
     auto cubic = [](double x) { return 0.5 - 1.5 * x + 0.25 * x * x - 0.03 * x * x * x; };
+    y.reserve(9);
     for (int k = 0; k < 9; ++k) y.push_back(cubic(k));
     for (const double x : {0.0, 0.3, 1.0, 3.7, 7.2, 8.0})
         EXPECT_NEAR(interpolate_cubic(y, x), cubic(x), 1e-12) << x;
@@ -137,6 +138,7 @@ TEST(TimeDomainPieces, KnownAnswersAndTheInterpolatedExactMean) {
         const double m_dg = c.particles * sign * c.relative_step * c.gravity;
         const auto mean = analysis::two_bath_step_mean(physical_model(c, lambda), -m_dg, dt, 321);
         std::vector<double> r;
+        r.reserve(mean.size());
         for (double u : mean) r.push_back(-u / m_dg);
         const auto& known = sign > 0 ? k.response_plus : k.response_minus;
         for (std::size_t i = 0; i < lags.count; ++i) {

@@ -38,6 +38,7 @@ std::optional<int> parse_words(std::vector<std::string> words, std::string& out,
     app.add_option("--value", value)->check(CLI::Range(1, 9));
     add_version_flag(app);
     std::vector<char*> argv;
+    argv.reserve(words.size());
     for (std::string& w : words) argv.push_back(w.data());
     testing::internal::CaptureStdout();
     testing::internal::CaptureStderr();
