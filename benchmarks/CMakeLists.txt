@@ -41,6 +41,6 @@ add_test(NAME speed_accuracy_smoke
   COMMAND speed_accuracy --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/speed_accuracy_smoke.json)
 set_tests_properties(speed_accuracy_smoke PROPERTIES LABELS bench)
 
-# The README's table is generated from results/bench_events.json, never copied.
-add_test(NAME benchmarks_readme_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_table_test.sh)
-set_tests_properties(benchmarks_readme_table PROPERTIES LABELS unit)
+# results/TABLE.md is generated from results/bench_events.json, never copied.
+add_test(NAME benchmarks_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/table_test.sh)
+set_tests_properties(benchmarks_table PROPERTIES LABELS unit)
