@@ -28,6 +28,9 @@
 //               In a checks table (columns power and passed) a power row, the check that a
 //               deliberately wrong input fails, is compared by its `passed` alone: how far the
 //               wrong input lands is not a regression target (its z spreads by ~|z|/sqrt(2R)).
+//               So is a score row (error 1, expected 0), whose measured value is itself a z:
+//               the worst of n scores or the z of a p, not a normal quantity with error 1 (the
+//               signed worst of 44 scores lands near -2.5 or +2.5 from seed to seed).
 //               --edge-nan: tables on a data-dependent grid (omega c/g), whose first and last
 //               rows hold data only for some runs, may have NaN on either side in those rows.
 // When OLD is a folder holding compare.toml, its options come first (the command line adds to
@@ -143,7 +146,7 @@ double inverse_normal_tail(double p) { // z with P(Z > z) = p, by bisection on e
 struct Layout {
     const Table& golden;
     std::set<std::string> error_columns;
-    int power = -1, passed = -1;
+    int power = -1, passed = -1, error = -1, expected = -1;
 
     Layout(const Table& table, const Options& options) : golden(table) {
         for (const auto& c : golden.columns)
@@ -151,6 +154,8 @@ struct Layout {
                 error_columns.insert(error_partner(c, options));
         power = index("power");
         passed = index("passed");
+        error = index("error");
+        expected = index("expected");
     }
     int index(const std::string& c) const {
         const auto it = std::find(golden.columns.begin(), golden.columns.end(), c);
@@ -161,10 +166,17 @@ struct Layout {
                ((options.error_blocks > 1 && error_columns.count(column)) ||
                 index(error_partner(column, options)) >= 0);
     }
-    bool power_row(std::size_t r) const {
-        return power >= 0 && passed >= 0 &&
-               static_cast<std::size_t>(power) < golden.cells[r].size() &&
-               parse(golden.cells[r][power]) == 1.0;
+    double cell(std::size_t r, int c) const {
+        return c >= 0 && static_cast<std::size_t>(c) < golden.cells[r].size()
+                   ? parse(golden.cells[r][static_cast<std::size_t>(c)])
+                   : std::nan("");
+    }
+    // A checks-table row compared by `passed` (and `power`) alone: a power check, or a score.
+    bool passed_only_row(std::size_t r) const {
+        if (passed < 0) return false;
+        const bool power_check = cell(r, power) == 1.0;
+        const bool score = cell(r, error) == 1.0 && cell(r, expected) == 0.0;
+        return power_check || score;
     }
 };
 
@@ -259,14 +271,14 @@ void chi_square_check(const std::string& name, const std::string& column,
 void compare_row(const std::string& name, const Table& fresh, const Table& golden,
                  const Layout& layout, std::size_t r, const Options& options, double z_max,
                  std::vector<std::vector<double>>& column_z, Tally& tally) {
-    const bool power_row = layout.power_row(r);
+    const bool passed_only = layout.passed_only_row(r);
     const bool edge = r == 0 || r + 1 == golden.cells.size();
     for (std::size_t c = 0; c < golden.columns.size(); ++c) {
         const std::string& column = golden.columns[c];
         if (options.skipped.count(column) || c >= golden.cells[r].size() ||
             c >= fresh.cells[r].size())
             continue;
-        if (power_row && static_cast<int>(c) != layout.passed &&
+        if (passed_only && static_cast<int>(c) != layout.passed &&
             static_cast<int>(c) != layout.power)
             continue;
         if (options.edge_nan && edge &&

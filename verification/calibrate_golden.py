@@ -78,7 +78,10 @@ def calibrate_case(golden_diff, case_dir, golden_case):
         entry.update({"seeds": m, "mean_per_row": mean / n,
                       "mean_per_row_error": math.sqrt(var / m) / n if m > 1 else float("nan"),
                       "implied_rows_per_dof": var / (2 * n) if m > 1 else float("nan"),
-                      "max_sum": max(sums)})
+                      "max_sum": max(sums),
+                      # A shift of the whole column by s errors in one run adds s^2 / 2 to each
+                      # row's mean z^2 (z's error is both runs'): caught on average from here.
+                      "shift_caught_from": math.sqrt(max(0.0, 2 * (entry["limit"] - mean) / n))})
         out.append(entry)
     failures = sum(s["failed"] for s in seeds)
     lo, hi = clopper_pearson(failures, len(seeds)) if seeds else (float("nan"),) * 2
@@ -95,7 +98,10 @@ def markdown(result):
              "`verification/CALIBRATION.md` (outputs with their tables).", "",
              "K implied = var(Σz²) / (2 rows): the rows per degree of freedom the spread shows "
              "(1 for independent rows; a column's `rows_per_dof` should be at least it). Mean "
-             "Σz² / rows is 1 when both runs' errors are right.", ""]
+             "Σz² / rows is 1 when both runs' errors are right. Shift caught from: the shift of a "
+             "whole column, in units of its error, at which its mean Σz² reaches the limit "
+             "(sqrt(2 (limit - mean Σz²) / rows)): the χ² test's power against a coherent "
+             "shift.", ""]
     for case in result["cases"]:
         lo, hi = case["interval"]
         lines += ["## `%s`" % case["case"], "",
@@ -106,11 +112,12 @@ def markdown(result):
         if case["failed_seeds"]:
             lines.append("")
         lines += ["| table | column | rows | mean Σz²/rows | K implied | rows_per_dof | "
-                  "max Σz² / limit |", "|---|---|---|---|---|---|---|"]
+                  "max Σz² / limit | shift caught from |", "|---|---|---|---|---|---|---|---|"]
         for c in sorted(case["columns"], key=lambda c: (c["table"], c["column"])):
-            lines.append("| %s | %s | %d | %.3f ± %.3f | %.2f | %g | %.1f / %.1f |" % (
+            lines.append("| %s | %s | %d | %.3f ± %.3f | %.2f | %g | %.1f / %.1f | %.1f |" % (
                 c["table"], c["column"], c["rows"], c["mean_per_row"], c["mean_per_row_error"],
-                c["implied_rows_per_dof"], c["rows_per_dof"], c["max_sum"], c["limit"]))
+                c["implied_rows_per_dof"], c["rows_per_dof"], c["max_sum"], c["limit"],
+                c["shift_caught_from"]))
         lines.append("")
     return "\n".join(lines)
 

@@ -70,17 +70,26 @@ expect 0 "$work/p_close.tsv" "$work/p_old.tsv" --error-blocks 50 --partner lhs_T
 expect 1 "$work/p_far.tsv" "$work/p_old.tsv" --error-blocks 50 --partner lhs_T0=lhs_error
 expect 2 "$work/p_close.tsv" "$work/p_old.tsv" --partner lhs_T0
 
-# Checks tables: a power row (power = 1) is compared by `passed` alone; a row that stops
-# passing, power or not, is a difference.
+# Checks tables: a power row (power = 1) and a score row (error 1, expected 0: a worst of n
+# scores) are compared by `passed` alone; a row that stops passing, power, score or not, is a
+# difference, and an ordinary row is compared by its error.
 table "$work/c_old.tsv" "measured error expected z threshold power passed" \
-  "0.50 0.01 0.5 0 4.4 0 1" "-593 1 0 -593 7.9 1 1"
+  "0.50 0.01 0.5 0 4.4 0 1" "-593 1 0 -593 7.9 1 1" "2.0 1 0 2.0 6.0 0 1"
 table "$work/c_close.tsv" "measured error expected z threshold power passed" \
-  "0.51 0.01 0.5 1 4.4 0 1" "-4156 1 0 -4156 8.6 1 1"
+  "0.51 0.01 0.5 1 4.4 0 1" "-4156 1 0 -4156 8.6 1 1" "-5.4 1 0 -5.4 6.0 0 1"
 table "$work/c_lost.tsv" "measured error expected z threshold power passed" \
-  "0.51 0.01 0.5 1 4.4 0 1" "-2 1 0 -2 8.6 1 0"
+  "0.51 0.01 0.5 1 4.4 0 1" "-2 1 0 -2 8.6 1 0" "2.0 1 0 2.0 6.0 0 1"
+table "$work/c_score_lost.tsv" "measured error expected z threshold power passed" \
+  "0.51 0.01 0.5 1 4.4 0 1" "-593 1 0 -593 7.9 1 1" "6.5 1 0 6.5 6.0 0 0"
+table "$work/c_far.tsv" "measured error expected z threshold power passed" \
+  "0.60 0.01 0.5 10 4.4 0 1" "-593 1 0 -593 7.9 1 1" "2.0 1 0 2.0 6.0 0 1"
 expect 0 "$work/c_close.tsv" "$work/c_old.tsv" --error-blocks 50 --skip z
 expect 1 "$work/c_lost.tsv" "$work/c_old.tsv" --error-blocks 50 --skip z
 grep -q "row 2 column passed" "$work/out" || { echo "did not name the lost power check" >&2; exit 1; }
+expect 1 "$work/c_score_lost.tsv" "$work/c_old.tsv" --error-blocks 50 --skip z
+grep -q "row 3 column passed" "$work/out" || { echo "did not name the failed score" >&2; exit 1; }
+expect 1 "$work/c_far.tsv" "$work/c_old.tsv" --error-blocks 50 --skip z
+grep -q "row 1 column measured" "$work/out" || { echo "did not name the moved check" >&2; exit 1; }
 
 # --edge-nan: NaN at a data-dependent grid's ends is accepted, in a middle row it is not.
 table "$work/e_old.tsv" "S S_error" "nan nan" "1.0 0.1" "2.0 0.1" "3.0 0.1"
