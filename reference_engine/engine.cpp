@@ -54,10 +54,6 @@ Engine::Engine(const Scene& scene, EngineOptions options, int)
             throw ConfigError(scene.source + ": neighbour shell = " +
                               std::to_string(options.shell) + ": valid range (0, 1000) sigma");
         list_radius_ = sigma_ + options.shell;
-        // 0.35 < 1/(2 sqrt 2): two disks each within a square of this half-width around its
-        // centre are less than sigma + shell apart in centres when they touch, with 1% to
-        // spare for the roundoff of the exit times.
-        shell_half_width_ = 0.35 * options.shell;
         shell_ = options.shell;
         // Three columns at least, so that the 3 x 3 cells around a centre are nine distinct
         // cells and the nearest periodic image is the only one in reach.
@@ -483,17 +479,22 @@ void Engine::cross_cell(std::uint32_t i, EventKind kind) {
     offer(pairs, {std::max(now_, reference + tau), dj.counter, j, EventKind::pair});
 }
 
+// Disk j as a partner at the periodic image nearest to the two disks' x distance now (the
+// oracle's and the lists' partners, which carry no cell column to give it).
+[[gnu::always_inline]] inline void
+Engine::offer_at_nearest_image(const Predicting& d, std::uint32_t j, EarliestPairs& pairs) const {
+    const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
+    offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
+}
+
 // The oracle: every other disk, at its nearest image. A disk's own motion between predictions
 // is bounded by `reach` (its horizon event), so between two checks of a pair the relative x
 // displacement stays below width/2 - sigma and only the image nearest at the check can come
 // into contact.
 [[gnu::always_inline]] inline std::uint32_t Engine::search_all_pairs(const Predicting& d,
                                                                      EarliestPairs& pairs) const {
-    for (std::uint32_t j = 0; j < disk_.size(); ++j) {
-        if (j == d.i) continue;
-        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
-        offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
-    }
+    for (std::uint32_t j = 0; j < disk_.size(); ++j)
+        if (j != d.i) offer_at_nearest_image(d, j, pairs);
     return static_cast<std::uint32_t>(disk_.size()) - 1;
 }
 
@@ -867,10 +868,7 @@ void Engine::find_neighbours(std::uint32_t i, bool later_only) {
 // The list engine: every disk on i's list, at its nearest image (the only one in reach: the
 // lists' centres are within sigma + shell, at most a third of the width).
 void Engine::search_list(const Predicting& d, EarliestPairs& pairs) const {
-    for (const std::uint32_t j : lists_.of(d.i)) {
-        const double raw_now = disk_[j].x + disk_[j].vx * (now_ - disk_[j].time) - d.x_now;
-        offer_partner(d, j, nearest_image_in_widths(raw_now) - disk_[j].wraps, pairs);
-    }
+    for (const std::uint32_t j : lists_.of(d.i)) offer_at_nearest_image(d, j, pairs);
 }
 
 // The list engine's events other than pairs: the walls its shell can reach and its shell exit
@@ -878,7 +876,10 @@ void Engine::search_list(const Predicting& d, EarliestPairs& pairs) const {
 Event Engine::wall_and_shell_exit_events(const Predicting& d) const {
     Event other{never, 0, d.i, EventKind::none};
     const Centre c = centre_[d.i];
-    const double h = shell_half_width_;
+    // 0.35 < 1/(2 sqrt 2): two disks each within a square of this half-width around its centre
+    // are less than sigma + shell apart in centres when they touch, with 1% to spare for the
+    // roundoff of the exit times.
+    const double h = 0.35 * shell_;
     // A wall more than the shell's half-width beyond the shell (the square's; the circle's
     // radius, used without gravity, is less than twice that) is reached only after the
     // disk has left the shell: its time could never be the earliest.

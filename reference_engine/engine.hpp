@@ -202,6 +202,7 @@ class Engine {
     CellPlace cell_place(std::uint32_t i) const;
     void offer_partner(const Predicting& d, std::uint32_t j, std::int32_t image_in_widths,
                        EarliestPairs& pairs) const;
+    void offer_at_nearest_image(const Predicting& d, std::uint32_t j, EarliestPairs& pairs) const;
     std::uint32_t search_all_pairs(const Predicting& d, EarliestPairs& pairs) const;
     // The searches return how many partners they checked.
     std::uint32_t search_cells(const Predicting& d, const CellPlace& p, EventKind reason,
@@ -286,7 +287,7 @@ class Engine {
     };
     std::vector<Centre> centre_; // the list engine: where each disk's list was built
     NeighbourLists lists_;
-    double shell_ = 0.0, shell_half_width_ = 0.0, list_radius_ = 0.0;
+    double shell_ = 0.0, list_radius_ = 0.0;
 };
 
 } // namespace gfdr
