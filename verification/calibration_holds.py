@@ -18,6 +18,9 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from calibrate import run_seed  # noqa: E402  (the harness's own way to run one seed)
+
 
 def numbers(path):
     """The table without its comment lines (which carry the version)."""
@@ -40,15 +43,14 @@ def check_case(verify, case_dir, case, seeds, threads, work):
     rows = []
     for seed in seeds:
         kept = os.path.join(case_dir, f"seed_{seed}")
-        out = os.path.join(work, f"{case}_{seed}")
-        run = subprocess.run([verify, "--case", case, "--seed", str(seed), "--threads",
-                              str(threads), "--out", out, "--quiet"], capture_output=True, text=True)
+        run = run_seed(verify, work, case, seed, threads, "quick")
+        out = os.path.join(work, case, f"seed_{seed}")
         with open(os.path.join(kept, "summary.json"), encoding="utf-8") as summary:
             calibrated_by = json.load(summary).get("version", "?")
         fresh = os.path.join(out, "checks.tsv")
         same = os.path.isfile(fresh) and numbers(fresh) == numbers(os.path.join(kept, "checks.tsv"))
         rows.append({"seed": seed, "calibrated_by": calibrated_by, "same": same,
-                     "exit": run.returncode})
+                     "exit": run.get("exit_code", -1)})
     return rows
 
 
